@@ -141,15 +141,34 @@ fn solve(setup: &Setup) -> Result<Solved, ModelError> {
     } else {
         setup.initial
     };
-    let response = FreeResponse::new(&setup.params, &paper_offsets)?;
+    // The forced response does not depend on the free one: on a second thread while this one
+    // solves the spectrum (start-up is the longer of the two instead of their sum), formed
+    // accepting growing modes and checked against the spectrum once both are there.
+    let forced_response = || ForcedResponse::new(&setup.params, setup.probe_xi, true);
+    let (response, forced) = std::thread::scope(|scope| {
+        let worker = std::thread::Builder::new()
+            .name("trackvehicle-forced".into())
+            .spawn_scoped(scope, forced_response);
+        let response = FreeResponse::new(&setup.params, &paper_offsets);
+        let forced = match worker {
+            Ok(handle) => handle
+                .join()
+                .unwrap_or_else(|panic| std::panic::resume_unwind(panic)),
+            // No thread to be had: one after the other.
+            Err(_) => forced_response(),
+        };
+        (response, forced)
+    });
+    let response = response?;
     let modal = response.state_at(0.0);
-    let forced = ForcedResponse::new(
-        &setup.params,
-        setup.probe_xi,
-        response.spectrum.is_unstable(),
-    )
-    .map(Box::new)
-    .map_err(|e| e.to_string());
+    let stable = !response.spectrum.is_unstable();
+    let forced = forced
+        .and_then(|f| match f.model.growing_mode() {
+            Some(w) if stable => Err(ModelError::UnstableRealization { w }),
+            _ => Ok(f),
+        })
+        .map(Box::new)
+        .map_err(|e| e.to_string());
     if setup.rail_static {
         if let Err(why) = &forced {
             return Err(ModelError::ForcedUnavailable {
@@ -358,7 +377,8 @@ impl FmuModel for TrackVehicle {
         max_output_derivative_order: 2,
         provides_directional_derivative: true,
         state_magic: b"TVFMUSTA",
-        state_version: 2,
+        // 3: the forced modes in a canonical order (2 had the eigenvalue solver's).
+        state_version: 3,
         docs: DocsInfo {
             table_source: "src/variables.rs",
             page: "docs/variables.md",

@@ -73,9 +73,9 @@ fn track_vehicle_snapshot() -> Snapshot<TrackVehicle> {
 fn a_track_vehicle_state_round_trips_exactly_in_its_format() {
     let s = track_vehicle_snapshot();
     let bytes = s.serialize();
-    // magic, version 2, the token, StepComplete, then every parameter (v is the 21st).
+    // magic, version 3, the token, StepComplete, then every parameter (v is the 21st).
     assert_eq!(&bytes[..8], b"TVFMUSTA");
-    assert_eq!(&bytes[8..12], &2u32.to_le_bytes());
+    assert_eq!(&bytes[8..12], &3u32.to_le_bytes());
     let token = TrackVehicle::token().as_bytes();
     let at = 14 + token.len();
     assert_eq!(&bytes[14..at], token);
@@ -117,7 +117,7 @@ fn bad_track_vehicle_state_bytes_are_refused_with_a_reason() {
             b"XXXXXXXX".iter().chain(&bytes[8..]).copied().collect(),
             "not a TrackVehicle",
         ),
-        (flip(8, 9 ^ 2), "format version 9"),
+        (flip(8, 9 ^ 3), "format version 9"),
         (flip(8 + 4 + 2 + 3, 1), "another model"),
         (flip(n - 20, 0x40), "corrupted"),
     ];

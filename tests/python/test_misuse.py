@@ -583,15 +583,15 @@ other = bytearray(body)
 other[a + 1] = ord("f") if other[a + 1] != ord("f") else ord("e")     # another GUID
 longer = bytes(body[:12]) + (b - a + 1).to_bytes(2, "little") + bytes(body[a:b]) + b"0" + bytes(body[b:])
 version = bytearray(body)
-version[8:12] = (1).to_bytes(4, "little")    # the format before the inputs existed
+version[8:12] = (2).to_bytes(4, "little")    # the format with the solver's mode order
 newer = bytearray(body)
-newer[8:12] = (3).to_bytes(4, "little")
+newer[8:12] = (4).to_bytes(4, "little")
 RESULT["outcomes"] = {
     "token changed": refused(bytes(other) + blob[-8:]),
     "token changed, checksum fixed": refused(with_checksum(bytes(other))),
     "token longer, checksum fixed": refused(with_checksum(longer)),
-    "version 1, checksum fixed": refused(with_checksum(bytes(version))),
-    "version 3, checksum fixed": refused(with_checksum(bytes(newer))),
+    "version 2, checksum fixed": refused(with_checksum(bytes(version))),
+    "version 4, checksum fixed": refused(with_checksum(bytes(newer))),
     "not a state": refused(b"TVFMUSTA" + bytes(300)),
     "zip file": refused(open(FMU_DIR + "/modelDescription.xml", "rb").read()),
 }
@@ -601,8 +601,8 @@ RESULT["recovers"] = recovers()
     assert_refused(out)
     for key in ["token changed", "token changed, checksum fixed", "token longer, checksum fixed"]:
         assert "another model" in out[key][1][0], out[key]
-    assert "format version 1" in out["version 1, checksum fixed"][1][0]
-    assert "format version 3" in out["version 3, checksum fixed"][1][0]
+    assert "format version 2" in out["version 2, checksum fixed"][1][0]
+    assert "format version 4" in out["version 4, checksum fixed"][1][0]
     assert "not a TrackVehicle FMU state" in out["zip file"][1][0]
     assert result["recovers"]
 

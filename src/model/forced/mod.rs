@@ -8,6 +8,7 @@
 //! - [`realization`]: vehicle + contact + fitted beam as one linear state-space model.
 //! - [`stepper`]: its exact discretisation for inputs held or linear over a step.
 
+mod eigen;
 pub mod exact;
 pub mod fit;
 pub mod realization;

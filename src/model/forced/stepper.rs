@@ -17,10 +17,13 @@
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64 as C64;
 
+use super::eigen::{balance, hessenberg_eigenvalues, Hessenberg};
 use super::realization::{Realization, OUTPUTS};
 use super::INPUTS;
 use crate::model::cmath::{expm1, phi1};
 use crate::model::error::ModelError;
+
+mod kernels;
 
 /// phi_2(z) = (e^z - 1 - z) / z^2, by its series where the closed form would cancel.
 fn phi2(z: C64) -> C64 {
@@ -49,18 +52,14 @@ pub struct ForcedModel {
     beta: Vec<[C64; INPUTS]>,
     /// out[o][k] = weight_k (C v_k)_o: output o from mode k.
     out: Vec<Vec<C64>>,
-    /// The same by rows of real and imaginary parts, out_re[o * modes + k], for the hot path.
+    /// The same by rows of real and imaginary parts, out_re[o * modes + k].
     out_re: Vec<f64>,
     out_im: Vec<f64>,
-    /// Transposed, out_re_t[k * OUTPUTS + o].
-    out_re_t: Vec<f64>,
-    out_im_t: Vec<f64>,
-    /// beta by real and imaginary parts, beta_re[k * INPUTS + i].
-    beta_re: Vec<f64>,
-    beta_im: Vec<f64>,
     /// Feed-through of the inputs and of their rates (OUTPUTS x INPUTS).
     pub d: [[f64; INPUTS]; OUTPUTS],
     pub d1: [[f64; INPUTS]; OUTPUTS],
+    /// The hot path's layout of beta, out, d and d1.
+    hot: Tables,
     /// The state jump per unit input jump, for starting from a physical state.
     b1: DMatrix<f64>,
     /// V^{-1} rows of the representatives (to project a physical state).
@@ -71,29 +70,124 @@ pub struct ForcedModel {
 /// state's time) and the step factors of the last step size.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ForcedState {
-    /// Modal amplitudes, real and imaginary parts.
+    /// Number of modes (the arrays below are padded to whole blocks of [`LANES`]).
+    n: usize,
+    /// Modal amplitudes, real and imaginary parts (zero in the padding).
     zr: Vec<f64>,
     zi: Vec<f64>,
     pub u: [f64; INPUTS],
     pub u_dot: [f64; INPUTS],
-    cache_h: Option<f64>,
-    /// Per mode: e^{lambda h}, h phi_1(lambda h), h^2 phi_2(lambda h).
-    factors: Vec<[C64; 3]>,
+    /// The factors of the last step size.
+    factors: Option<Factors>,
+    /// The factors of the last step size computed in full: a step size within a few ulps of it
+    /// (a master that forms h = t_{n+1} - t_n) is corrected from it to first order in the
+    /// difference, whose square is below rounding.
+    base: Option<Factors>,
+}
+
+/// Per mode k, for one step size h: e^{lambda_k h}, h phi_1(lambda_k h) and
+/// h^2 phi_2(lambda_k h), by real and imaginary parts, padded to whole blocks.
+#[derive(Debug, Clone, PartialEq)]
+struct Factors {
+    h: f64,
+    er: Vec<f64>,
+    ei: Vec<f64>,
+    f1r: Vec<f64>,
+    f1i: Vec<f64>,
+    f2r: Vec<f64>,
+    f2i: Vec<f64>,
+}
+
+impl Factors {
+    /// In full, from the exponential and the series of phi_1, phi_2.
+    fn new(lambda: &[C64], padded: usize, h: f64) -> Factors {
+        let mut f = Factors {
+            h,
+            er: vec![0.0; padded],
+            ei: vec![0.0; padded],
+            f1r: vec![0.0; padded],
+            f1i: vec![0.0; padded],
+            f2r: vec![0.0; padded],
+            f2i: vec![0.0; padded],
+        };
+        for (k, lam) in lambda.iter().enumerate() {
+            let z = lam * h;
+            let (e, f1, f2) = (z.exp(), h * phi1(z), h * h * phi2(z));
+            f.er[k] = e.re;
+            f.ei[k] = e.im;
+            f.f1r[k] = f1.re;
+            f.f1i[k] = f1.im;
+            f.f2r[k] = f2.re;
+            f.f2i[k] = f2.im;
+        }
+        f
+    }
+
+    /// The factors of h + delta from those of h, with max |lambda| |delta| < 1e-9: the first
+    /// derivatives in h are lambda e^{lambda h}, e^{lambda h} and h phi_1(lambda h); the second
+    /// order terms are below 1e-18 relative.
+    fn shifted(&self, lambda: &[C64], h: f64) -> Factors {
+        let delta = h - self.h;
+        let mut f = self.clone();
+        f.h = h;
+        for (k, lam) in lambda.iter().enumerate() {
+            let e = C64::new(self.er[k], self.ei[k]);
+            let f1 = C64::new(self.f1r[k], self.f1i[k]);
+            let (de, df1, df2) = (e * lam * delta, e * delta, f1 * delta);
+            f.er[k] += de.re;
+            f.ei[k] += de.im;
+            f.f1r[k] += df1.re;
+            f.f1i[k] += df1.im;
+            f.f2r[k] += df2.re;
+            f.f2i[k] += df2.im;
+        }
+        f
+    }
+}
+
+/// Modes per block of the hot path (eight doubles: one AVX-512 register, two AVX ones).
+pub const LANES: usize = 8;
+
+/// The hot path's tables: beta by input and out by mode (so that the step runs across modes and
+/// the output pass across outputs, both in contiguous memory), modes padded to whole blocks.
+#[derive(Debug, Clone, PartialEq)]
+struct Tables {
+    /// Modes padded to a multiple of [`LANES`].
+    padded: usize,
+    /// beta_re[i * padded + k]: input i's drive of mode k.
+    beta_re: Vec<f64>,
+    beta_im: Vec<f64>,
+    /// out_re[k * OUTPUTS + o] = Re out[o][k].
+    out_re: Vec<f64>,
+    out_im: Vec<f64>,
+    /// The columns of d (rate false) and d1 (rate true) that are not zero (8 of the 12 for the
+    /// defaults): input i's feed-through to every output.
+    feed: Vec<FeedColumn>,
+}
+
+/// Input i's (or its rate's) feed-through to every output.
+#[derive(Debug, Clone, PartialEq)]
+struct FeedColumn {
+    i: usize,
+    rate: bool,
+    column: [f64; OUTPUTS],
 }
 
 impl ForcedState {
     /// Number of modes.
     pub fn modes(&self) -> usize {
-        self.zr.len()
+        self.n
     }
 
     /// Amplitude of mode k.
     pub fn zeta(&self, k: usize) -> C64 {
+        assert!(k < self.n, "mode {k} of {}", self.n);
         C64::new(self.zr[k], self.zi[k])
     }
 
     /// Sets the amplitude of mode k.
     pub fn set_zeta(&mut self, k: usize, z: C64) {
+        assert!(k < self.n, "mode {k} of {}", self.n);
         self.zr[k] = z.re;
         self.zi[k] = z.im;
     }
@@ -107,142 +201,6 @@ impl ForcedState {
     }
 }
 
-/// An upper Hessenberg matrix stored by rows, row i from column i - 1 on.
-struct Hessenberg {
-    n: usize,
-    /// Row-major n x n.
-    a: Vec<C64>,
-    /// max |a_ij|.
-    max_abs: f64,
-}
-
-impl Hessenberg {
-    fn new(n: usize, a: Vec<C64>) -> Hessenberg {
-        let max_abs = a.iter().map(|x| x.norm_sqr()).fold(0.0, f64::max).sqrt();
-        Hessenberg { n, a, max_abs }
-    }
-}
-
-impl Hessenberg {
-    /// The eigenvector of H for the eigenvalue mu by inverse iteration: (H - mu I) y_{k+1} = y_k
-    /// by Gaussian elimination with partial pivoting between neighbouring rows (O(n^2) per
-    /// solve); a vanishing pivot is replaced by one at rounding level, as inverse iteration
-    /// needs. Normalised to largest component 1.
-    fn eigenvector(&self, mu: C64, iterations: usize) -> Option<Vec<C64>> {
-        let n = self.n;
-        let mut m = self.a.clone();
-        for i in 0..n {
-            m[i * n + i] -= mu;
-        }
-        // Rounding level of the matrix: max |h_ij| + |mu| (norms squared where only compared).
-        let scale = (self.max_abs + mu.norm()).max(1e-300);
-        let tiny = C64::new(1e-16 * scale, 0.0);
-        let tiny2 = tiny.re * tiny.re;
-        // Factor once: swaps[k] and multipliers f[k] of each elimination step.
-        let mut swaps = vec![false; n];
-        let mut f = vec![C64::new(0.0, 0.0); n];
-        for k in 0..n.saturating_sub(1) {
-            if m[(k + 1) * n + k].norm_sqr() > m[k * n + k].norm_sqr() {
-                for c in k..n {
-                    m.swap(k * n + c, (k + 1) * n + c);
-                }
-                swaps[k] = true;
-            }
-            if m[k * n + k].norm_sqr() < tiny2 {
-                m[k * n + k] = tiny;
-            }
-            let fk = m[(k + 1) * n + k] / m[k * n + k];
-            f[k] = fk;
-            if fk.norm_sqr() != 0.0 {
-                let (upper, lower) = m.split_at_mut((k + 1) * n);
-                let row_k = &upper[k * n..k * n + n];
-                let row_k1 = &mut lower[..n];
-                for c in k..n {
-                    row_k1[c] -= fk * row_k[c];
-                }
-            }
-        }
-        if m[n * n - 1].norm_sqr() < tiny2 {
-            m[n * n - 1] = tiny;
-        }
-        let mut y = vec![C64::new(1.0, 0.0); n];
-        for _ in 0..iterations {
-            for k in 0..n.saturating_sub(1) {
-                if swaps[k] {
-                    y.swap(k, k + 1);
-                }
-                let t = y[k];
-                y[k + 1] -= f[k] * t;
-            }
-            for k in (0..n).rev() {
-                let row = &m[k * n..k * n + n];
-                let mut s = y[k];
-                for c in k + 1..n {
-                    s -= row[c] * y[c];
-                }
-                y[k] = s / row[k];
-            }
-            let norm = y.iter().map(|c| c.norm_sqr()).fold(0.0, f64::max).sqrt();
-            if !(norm.is_finite() && norm > 0.0) {
-                return None;
-            }
-            let inv = 1.0 / norm;
-            for c in y.iter_mut() {
-                *c *= inv;
-            }
-        }
-        Some(y)
-    }
-}
-
-/// Diagonal similarity scaling (Parlett and Reinsch, Numer. Math. 13 (1969) 293-304): returns
-/// D^{-1} A D and D, D a vector of powers of two that make each row and column of similar norm.
-fn balance(a: &DMatrix<f64>) -> (DMatrix<f64>, Vec<f64>) {
-    let n = a.nrows();
-    let mut b = a.clone();
-    let mut d = vec![1.0; n];
-    for _ in 0..50 {
-        let mut done = true;
-        for i in 0..n {
-            let (mut c, mut r) = (0.0, 0.0);
-            for j in 0..n {
-                if j != i {
-                    c += b[(j, i)].abs();
-                    r += b[(i, j)].abs();
-                }
-            }
-            if c == 0.0 || r == 0.0 {
-                continue;
-            }
-            let mut f = 1.0;
-            let s = c + r;
-            while c < r / 2.0 {
-                c *= 2.0;
-                r /= 2.0;
-                f *= 2.0;
-            }
-            while c >= r * 2.0 {
-                c /= 2.0;
-                r *= 2.0;
-                f /= 2.0;
-            }
-            if (c + r) < 0.95 * s {
-                done = false;
-                d[i] *= f;
-                // column i times f, row i divided by f
-                for j in 0..n {
-                    b[(j, i)] *= f;
-                    b[(i, j)] /= f;
-                }
-            }
-        }
-        if done {
-            break;
-        }
-    }
-    (b, d)
-}
-
 impl ForcedModel {
     /// Diagonalises `r`. Fails if A has an eigenvalue with positive real part, unless
     /// `accept_growing` (the exact model itself has growing modes).
@@ -252,7 +210,11 @@ impl ForcedModel {
         // so A's entries span twenty orders of magnitude; D^{-1} A D with D diagonal (powers of
         // two, exact) has the same eigenvalues and well-scaled eigenvectors.
         let (ab, dscale) = balance(&r.a);
-        let eig = ab.complex_eigenvalues();
+        // One Hessenberg form A = Q H Q^T for the eigenvalues and the eigenvectors (nalgebra's
+        // Schur decomposition, which would form its own, only if hqr does not converge).
+        let (q, h) = ab.clone().hessenberg().unpack();
+        let eig = hessenberg_eigenvalues(&h)
+            .unwrap_or_else(|| ab.complex_eigenvalues().iter().copied().collect());
         let scale = eig.iter().map(|e| e.norm()).fold(0.0, f64::max);
         let mut reps: Vec<C64> = Vec::new();
         let mut all: Vec<C64> = Vec::new();
@@ -273,86 +235,107 @@ impl ForcedModel {
                 what: "diagonalisation (eigenvalues not conjugate-closed)",
             });
         }
-        // Eigenvectors by inverse iteration on the Hessenberg form A = Q H Q^T.
-        let (q, h) = ab.hessenberg().unpack();
+        // The modes in a canonical order (by frequency, then damping), not the solver's.
+        reps.sort_by(|a, b| a.im.total_cmp(&b.im).then(b.re.total_cmp(&a.re)));
+        // Eigenvectors by inverse iteration on the Hessenberg form.
         let hess = Hessenberg::new(
             n,
             (0..n * n)
                 .map(|k| C64::new(h[(k / n, k % n)], 0.0))
                 .collect(),
         );
-        let mut vfull = DMatrix::<C64>::zeros(n, n);
-        let mut col = 0;
-        let mut vecs = Vec::with_capacity(reps.len());
-        // Eigenvectors of the balanced matrix, v = Q y (those of A are D v); everything below
-        // stays in the balanced coordinates, where V is well conditioned.
-        let mut ys = DMatrix::<C64>::zeros(n, reps.len());
+        // Right and left eigenvectors of the balanced matrix, v = Q y and w = Q z (those of A
+        // are D v and D^{-1} w); everything below stays in the balanced coordinates, where
+        // they are well conditioned. With distinct eigenvalues w_j^T v_k = 0 for j != k, so the
+        // representative's row of V^{-1} is w_k^T / (w_k^T v_k), and w_k^T v_k = z_k^T y_k.
+        let m = reps.len();
+        let (mut ys_re, mut ys_im) = (DMatrix::zeros(n, m), DMatrix::zeros(n, m));
+        let (mut zs_re, mut zs_im) = (DMatrix::zeros(n, m), DMatrix::zeros(n, m));
         for (k, lam) in reps.iter().enumerate() {
-            let y = hess
-                .eigenvector(*lam, 2)
+            let (y, z) = hess
+                .eigenvectors(*lam, 2)
                 .ok_or(ModelError::NoConvergence { w: *lam })?;
-            ys.set_column(k, &DVector::from_vec(y));
-        }
-        let vs = q.map(|x| C64::new(x, 0.0)) * ys;
-        for (k, lam) in reps.iter().enumerate() {
-            let v = vs.column(k).into_owned();
-            vfull.set_column(col, &v);
-            col += 1;
-            if lam.im != 0.0 {
-                vfull.set_column(col, &v.map(|c| c.conj()));
-                col += 1;
+            let yz: C64 = y.iter().zip(&z).map(|(a, b)| a * b).sum();
+            // |y| |z| / |z^T y| is the eigenvalue's condition number (both have largest
+            // component 1, so |y|, |z| <= sqrt(n)).
+            let dependent = yz.norm().is_nan() || yz.norm() <= 1e-10 * n as f64;
+            if dependent {
+                return Err(ModelError::FitFailed {
+                    what: "diagonalisation (eigenvectors dependent)",
+                });
             }
-            vecs.push(v);
+            let zn: Vec<C64> = z.iter().map(|c| c / yz).collect();
+            for c in 0..n {
+                ys_re[(c, k)] = y[c].re;
+                ys_im[(c, k)] = y[c].im;
+                zs_re[(c, k)] = zn[c].re;
+                zs_im[(c, k)] = zn[c].im;
+            }
         }
-        let lu = vfull.clone().lu();
-        let v_inv_full = lu.try_inverse().ok_or(ModelError::FitFailed {
-            what: "diagonalisation (eigenvectors dependent)",
-        })?;
-        // Rows of V^{-1} of the representatives: the representative's column is the first of
-        // its pair.
-        let mut rep_rows = Vec::with_capacity(reps.len());
-        let mut col = 0;
-        for lam in &reps {
-            rep_rows.push(col);
-            col += if lam.im != 0.0 { 2 } else { 1 };
-        }
+        let (vs_re, vs_im) = (&q * ys_re, &q * ys_im);
+        let (ws_re, ws_im) = (&q * zs_re, &q * zs_im);
         // x~ = D x_bal: rows of V^{-1} D^{-1} project a state, B enters as D^{-1} B, the
         // outputs read C D.
-        let v_inv = DMatrix::from_fn(reps.len(), n, |k, c| {
-            v_inv_full[(rep_rows[k], c)] / dscale[c]
+        let v_inv = DMatrix::from_fn(m, n, |k, c| {
+            C64::new(ws_re[(c, k)], ws_im[(c, k)]) / dscale[c]
         });
-        let bc = r.b.map(|x| C64::new(x, 0.0));
-        let beta_m = &v_inv * bc;
-        let cc = DMatrix::from_fn(OUTPUTS, n, |o, c| C64::new(r.c[(o, c)] * dscale[c], 0.0));
+        // beta = V^{-1} D^{-1} B and C D V, by real and imaginary parts.
+        let b_bal = DMatrix::from_fn(n, INPUTS, |c, i| r.b[(c, i)] / dscale[c]);
+        let (beta_re, beta_im) = (ws_re.tr_mul(&b_bal), ws_im.tr_mul(&b_bal));
+        let c_bal = DMatrix::from_fn(OUTPUTS, n, |o, c| r.c[(o, c)] * dscale[c]);
+        let (cv_re, cv_im) = (&c_bal * vs_re, &c_bal * vs_im);
         let weight: Vec<f64> = reps
             .iter()
             .map(|l| if l.im != 0.0 { 2.0 } else { 1.0 })
             .collect();
-        let mut out = vec![vec![C64::new(0.0, 0.0); reps.len()]; OUTPUTS];
-        for (k, v) in vecs.iter().enumerate() {
-            let cv = &cc * v;
-            for o in 0..OUTPUTS {
-                out[o][k] = weight[k] * cv[o];
-            }
-        }
-        let beta: Vec<[C64; INPUTS]> = (0..reps.len())
-            .map(|k| std::array::from_fn(|i| beta_m[(k, i)]))
+        let out: Vec<Vec<C64>> = (0..OUTPUTS)
+            .map(|o| {
+                (0..m)
+                    .map(|k| weight[k] * C64::new(cv_re[(o, k)], cv_im[(o, k)]))
+                    .collect()
+            })
             .collect();
-        let m = reps.len();
+        let beta: Vec<[C64; INPUTS]> = (0..m)
+            .map(|k| std::array::from_fn(|i| C64::new(beta_re[(k, i)], beta_im[(k, i)])))
+            .collect();
         let out_re = (0..OUTPUTS * m).map(|j| out[j / m][j % m].re).collect();
         let out_im = (0..OUTPUTS * m).map(|j| out[j / m][j % m].im).collect();
-        let out_re_t = (0..OUTPUTS * m)
-            .map(|j| out[j % OUTPUTS][j / OUTPUTS].re)
-            .collect();
-        let out_im_t = (0..OUTPUTS * m)
-            .map(|j| out[j % OUTPUTS][j / OUTPUTS].im)
-            .collect();
-        let beta_re = (0..m * INPUTS)
-            .map(|j| beta[j / INPUTS][j % INPUTS].re)
-            .collect();
-        let beta_im = (0..m * INPUTS)
-            .map(|j| beta[j / INPUTS][j % INPUTS].im)
-            .collect();
+        let padded = m.div_ceil(LANES) * LANES;
+        let d: [[f64; INPUTS]; OUTPUTS] =
+            std::array::from_fn(|o| std::array::from_fn(|i| r.d[(o, i)]));
+        let d1: [[f64; INPUTS]; OUTPUTS] =
+            std::array::from_fn(|o| std::array::from_fn(|i| r.d1[(o, i)]));
+        let by_input = |part: fn(C64) -> f64| {
+            (0..INPUTS * padded)
+                .map(|j| {
+                    let (i, k) = (j / padded, j % padded);
+                    if k < m {
+                        part(beta[k][i])
+                    } else {
+                        0.0
+                    }
+                })
+                .collect()
+        };
+        let hot = Tables {
+            padded,
+            beta_re: by_input(|c| c.re),
+            beta_im: by_input(|c| c.im),
+            out_re: (0..OUTPUTS * m)
+                .map(|j| out[j % OUTPUTS][j / OUTPUTS].re)
+                .collect(),
+            out_im: (0..OUTPUTS * m)
+                .map(|j| out[j % OUTPUTS][j / OUTPUTS].im)
+                .collect(),
+            feed: (0..2 * INPUTS)
+                .map(|j| {
+                    let (i, rate) = (j / 2, j % 2 == 1);
+                    let column = std::array::from_fn(|o| if rate { d1[o][i] } else { d[o][i] });
+                    FeedColumn { i, rate, column }
+                })
+                .filter(|c| c.column.iter().any(|x| *x != 0.0))
+                .collect(),
+        };
         Ok(ForcedModel {
             lambda: reps,
             weight,
@@ -360,12 +343,9 @@ impl ForcedModel {
             out,
             out_re,
             out_im,
-            out_re_t,
-            out_im_t,
-            beta_re,
-            beta_im,
-            d: std::array::from_fn(|o| std::array::from_fn(|i| r.d[(o, i)])),
-            d1: std::array::from_fn(|o| std::array::from_fn(|i| r.d1[(o, i)])),
+            d,
+            d1,
+            hot,
             b1: r.b1.clone(),
             v_inv,
         })
@@ -376,15 +356,22 @@ impl ForcedModel {
         self.lambda.len()
     }
 
+    /// An eigenvalue with positive real part, if the model has one (only with
+    /// `accept_growing`).
+    pub fn growing_mode(&self) -> Option<C64> {
+        self.lambda.iter().copied().find(|l| l.re > 0.0)
+    }
+
     /// The state at rest with zero inputs.
     pub fn quiet(&self) -> ForcedState {
         ForcedState {
-            zr: vec![0.0; self.lambda.len()],
-            zi: vec![0.0; self.lambda.len()],
+            n: self.lambda.len(),
+            zr: vec![0.0; self.hot.padded],
+            zi: vec![0.0; self.hot.padded],
             u: [0.0; INPUTS],
             u_dot: [0.0; INPUTS],
-            cache_h: None,
-            factors: vec![[C64::new(0.0, 0.0); 3]; self.lambda.len()],
+            factors: None,
+            base: None,
         }
     }
 
@@ -405,44 +392,28 @@ impl ForcedModel {
     /// Advances by h with the inputs linear over the step (u, u_dot of the state); the inputs
     /// end at u + h u_dot.
     pub fn step(&self, s: &mut ForcedState, h: f64) {
-        if s.cache_h != Some(h) {
-            for (k, lam) in self.lambda.iter().enumerate() {
-                let z = lam * h;
-                s.factors[k] = [z.exp(), h * phi1(z), h * h * phi2(z)];
-            }
-            s.cache_h = Some(h);
+        if s.factors.as_ref().map(|f| f.h) != Some(h) {
+            let near = |f: &Factors| {
+                let lam_max = self.lambda.iter().map(|l| l.norm()).fold(0.0, f64::max);
+                lam_max * (h - f.h).abs() < 1e-9
+            };
+            s.factors = Some(match &s.base {
+                Some(b) if near(b) => b.shifted(&self.lambda, h),
+                _ => {
+                    let f = Factors::new(&self.lambda, self.hot.padded, h);
+                    s.base = Some(f.clone());
+                    f
+                }
+            });
         }
-        let ramp = s.u_dot.iter().any(|x| *x != 0.0);
+        let Some(f) = s.factors.as_ref() else {
+            unreachable!("the factors were just formed")
+        };
         let drive = s.u.iter().any(|x| *x != 0.0);
-        let (u, ud) = (s.u, s.u_dot);
-        for k in 0..self.lambda.len() {
-            let [e, f1, f2] = s.factors[k];
-            let (zr, zi) = (s.zr[k], s.zi[k]);
-            let mut nr = e.re * zr - e.im * zi;
-            let mut ni = e.re * zi + e.im * zr;
-            let br = &self.beta_re[k * INPUTS..(k + 1) * INPUTS];
-            let bi = &self.beta_im[k * INPUTS..(k + 1) * INPUTS];
-            if drive {
-                let (mut ar, mut ai) = (0.0, 0.0);
-                for i in 0..INPUTS {
-                    ar += br[i] * u[i];
-                    ai += bi[i] * u[i];
-                }
-                nr += f1.re * ar - f1.im * ai;
-                ni += f1.re * ai + f1.im * ar;
-            }
-            if ramp {
-                let (mut ar, mut ai) = (0.0, 0.0);
-                for i in 0..INPUTS {
-                    ar += br[i] * ud[i];
-                    ai += bi[i] * ud[i];
-                }
-                nr += f2.re * ar - f2.im * ai;
-                ni += f2.re * ai + f2.im * ar;
-            }
-            s.zr[k] = nr;
-            s.zi[k] = ni;
-        }
+        let ramp = s.u_dot.iter().any(|x| *x != 0.0);
+        kernels::step(
+            &self.hot, f, &mut s.zr, &mut s.zi, &s.u, &s.u_dot, drive, ramp,
+        );
         if ramp {
             for i in 0..INPUTS {
                 s.u[i] += h * s.u_dot[i];
@@ -486,23 +457,7 @@ impl ForcedModel {
     /// Every output row of the forced part at once (the mode loop outside, the outputs inside:
     /// independent sums the compiler vectorises).
     pub fn outputs_into(&self, s: &ForcedState, y: &mut [f64; OUTPUTS]) {
-        let m = self.lambda.len();
-        for (o, yo) in y.iter_mut().enumerate() {
-            let (d, d1) = (&self.d[o], &self.d1[o]);
-            let mut acc = 0.0;
-            for i in 0..INPUTS {
-                acc += d[i] * s.u[i] + d1[i] * s.u_dot[i];
-            }
-            *yo = acc;
-        }
-        for k in 0..m {
-            let (zr, zi) = (s.zr[k], s.zi[k]);
-            let cr = &self.out_re_t[k * OUTPUTS..(k + 1) * OUTPUTS];
-            let ci = &self.out_im_t[k * OUTPUTS..(k + 1) * OUTPUTS];
-            for ((yo, a), b) in y.iter_mut().zip(cr).zip(ci) {
-                *yo += a * zr - b * zi;
-            }
-        }
+        kernels::outputs(&self.hot, &s.zr[..s.n], &s.zi[..s.n], &s.u, &s.u_dot, y);
     }
 
     /// d^n y_o / dt^n for n = 1, 2 (inputs linear in time: u'' = 0).
@@ -559,27 +514,5 @@ mod tests {
             assert!((phi2(z) - closed).norm() < 1e-14, "{z}");
         }
         assert!((phi2(C64::new(0.0, 0.0)) - 0.5).norm() == 0.0);
-    }
-
-    #[test]
-    fn inverse_iteration_finds_eigenvectors_of_a_hessenberg_matrix() {
-        let n = 6;
-        let a = DMatrix::<f64>::from_fn(n, n, |r, c| {
-            ((r * 7 + c * 3) % 11) as f64 - 5.0 + if r == c { 3.0 } else { 0.0 }
-        });
-        let (q, h) = a.clone().hessenberg().unpack();
-        let hess = Hessenberg::new(
-            n,
-            (0..n * n)
-                .map(|k| C64::new(h[(k / n, k % n)], 0.0))
-                .collect(),
-        );
-        let ac = a.map(|x| C64::new(x, 0.0));
-        for lam in a.complex_eigenvalues().iter() {
-            let y = hess.eigenvector(*lam, 2).expect("converges");
-            let v = q.map(|x| C64::new(x, 0.0)) * DVector::from_vec(y);
-            let residual = (&ac * &v - &v * *lam).norm() / v.norm();
-            assert!(residual < 1e-12 * ac.norm(), "{lam}: {residual}");
-        }
     }
 }
