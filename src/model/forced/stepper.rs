@@ -515,4 +515,80 @@ mod tests {
         }
         assert!((phi2(C64::new(0.0, 0.0)) - 0.5).norm() == 0.0);
     }
+
+    fn default_model() -> ForcedModel {
+        super::super::ForcedResponse::new(&crate::model::Params::default(), 0.0, false)
+            .expect("forced model")
+            .model
+    }
+
+    /// A step size near the last one computed in full (up to the 1e-9 / max |lambda| the shift
+    /// is taken for): the shifted factors equal the factors computed in full for it, element by
+    /// element to the closed forms' own rounding, where the unshifted ones would be off by up
+    /// to 5e-10 relative; and a step takes them.
+    #[test]
+    fn shifted_factors_equal_factors_computed_in_full() {
+        let m = default_model();
+        let h = 1e-3;
+        let lam_max = m.lambda.iter().map(|l| l.norm()).fold(0.0, f64::max);
+        let base = Factors::new(&m.lambda, m.hot.padded, h);
+        for delta in [f64::EPSILON * h, 5e-10 / lam_max, -2e-10 / lam_max] {
+            let h2 = h + delta;
+            let shifted = base.shifted(&m.lambda, h2);
+            let full = Factors::new(&m.lambda, m.hot.padded, h2);
+            let parts =
+                |f: &Factors| [&f.er, &f.ei, &f.f1r, &f.f1i, &f.f2r, &f.f2i].map(|v| v.clone());
+            for (a, b) in parts(&shifted).iter().zip(parts(&full).iter()) {
+                let scale = b.iter().fold(0.0_f64, |s, x| s.max(x.abs()));
+                for (x, y) in a.iter().zip(b) {
+                    assert!(
+                        (x - y).abs() <= 1e-14 * y.abs() + 1e-15 * scale,
+                        "delta {delta:e}: {x} vs {y}"
+                    );
+                }
+            }
+        }
+        let mut s = m.quiet();
+        s.u = [1e-3, 0.0, 10.0, 0.0, 0.0, 5.0];
+        m.step(&mut s, h);
+        m.step(&mut s, h * (1.0 + 2.0 * f64::EPSILON));
+        assert_eq!(
+            s.base.as_ref().map(|f| f.h),
+            Some(h),
+            "not recomputed in full"
+        );
+        assert_eq!(
+            s.factors.as_ref().map(|f| f.h),
+            Some(h * (1.0 + 2.0 * f64::EPSILON))
+        );
+    }
+
+    /// The blocked, vectorised step equals the modal formula written with complex numbers.
+    #[test]
+    fn the_vectorised_step_is_the_modal_formula() {
+        let m = default_model();
+        let mut s = m.quiet();
+        for k in 0..m.modes() {
+            s.set_zeta(
+                k,
+                C64::new(1e-4 * (k as f64 + 1.0).sin(), 1e-4 * (k as f64).cos()),
+            );
+        }
+        s.u = [1e-3, -2e-3, 10.0, 20.0, -30.0, 40.0];
+        s.u_dot = [1e-2, 0.0, 0.0, 5.0, 0.0, -3.0];
+        let before = s.clone();
+        let h = 7e-4;
+        m.step(&mut s, h);
+        for k in 0..m.modes() {
+            let z = m.lambda[k] * h;
+            let bu: C64 = (0..INPUTS).map(|i| m.beta[k][i] * before.u[i]).sum();
+            let bud: C64 = (0..INPUTS).map(|i| m.beta[k][i] * before.u_dot[i]).sum();
+            let want = z.exp() * before.zeta(k) + h * phi1(z) * bu + h * h * phi2(z) * bud;
+            let scale = before.zeta(k).norm() + (h * bu).norm() + (h * h * bud).norm();
+            assert!((s.zeta(k) - want).norm() <= 1e-14 * scale, "mode {k}");
+        }
+        for i in 0..INPUTS {
+            assert_eq!(s.u[i], before.u[i] + h * before.u_dot[i]);
+        }
+    }
 }
