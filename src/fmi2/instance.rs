@@ -137,6 +137,9 @@ pub struct Instance<M: FmuModel> {
     /// The last list of Real value references read and the accessor of each: masters read
     /// the same outputs every step.
     plan: ReadPlan<M::Access>,
+    /// The accessors of the last fmi2SetRealInputDerivatives call, kept for the next (no
+    /// allocation per step).
+    derivative_rows: Vec<M::Access>,
 }
 
 /// A resolved fmi2GetReal request.
@@ -171,6 +174,7 @@ impl<M: FmuModel> Instance<M> {
                 vrs: Vec::new(),
                 rows: Vec::new(),
             },
+            derivative_rows: Vec::new(),
         }
     }
 
@@ -550,7 +554,8 @@ impl<M: FmuModel> Instance<M> {
                     Failure::from,
                 ));
         }
-        let mut rows = Vec::with_capacity(vrs.len());
+        let mut rows = std::mem::take(&mut self.derivative_rows);
+        rows.clear();
         for &vr in vrs {
             match table.get(ScalarType::Real, vr) {
                 Some(v) if v.causality == Causality::Input => rows.push(v.access),
@@ -575,7 +580,9 @@ impl<M: FmuModel> Instance<M> {
                 orders[i], vrs[i]
             )));
         }
-        self.model.set_input_derivatives(&rows, orders, values)?;
+        let outcome = self.model.set_input_derivatives(&rows, orders, values);
+        self.derivative_rows = rows;
+        outcome?;
         Ok(Success::Ok)
     }
 

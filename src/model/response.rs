@@ -217,6 +217,10 @@ pub struct FreeResponse {
     reps: Vec<(usize, f64)>,
     /// Output coefficients: channel c of representative r is weight * Re(coef[c][r] * q_r).
     coef: [[C64; MAX_MODES]; CHANNELS],
+    /// The same by mode, real and imaginary parts (coef_re[r][c]), for forming every channel at
+    /// once: the sums run across the channels, each in the order of the modes.
+    coef_re: [[f64; CHANNELS]; MAX_MODES],
+    coef_im: [[f64; CHANNELS]; MAX_MODES],
     /// Static (and speed-independent) part of each channel; `X`-like channels add v t.
     offset: [f64; CHANNELS],
     /// The slowest spatial decay rate of the static rail field [1/m].
@@ -481,6 +485,8 @@ impl FreeResponse {
             terms,
             reps,
             coef,
+            coef_re: std::array::from_fn(|r| std::array::from_fn(|c| coef[c][r].re)),
+            coef_im: std::array::from_fn(|r| std::array::from_fn(|c| coef[c][r].im)),
             offset,
         })
     }
@@ -518,16 +524,16 @@ impl FreeResponse {
 
     /// Every output at the state's time, written into `into`.
     pub fn outputs_into(&self, state: &ModalState, into: &mut Outputs) {
-        let out = &mut into.0;
-        *out = self.offset;
-        for (c, value) in out.iter_mut().enumerate() {
-            let row = &self.coef[c];
-            let mut acc = 0.0;
-            for r in 0..state.n {
-                let (k, q) = (row[r], state.q64[r]);
-                acc += k.re * q.re - k.im * q.im;
+        let mut acc = [0.0; CHANNELS];
+        for r in 0..state.n {
+            let (q, kr, ki) = (state.q64[r], &self.coef_re[r], &self.coef_im[r]);
+            for c in 0..CHANNELS {
+                acc[c] += kr[c] * q.re - ki[c] * q.im;
             }
-            *value += acc;
+        }
+        let out = &mut into.0;
+        for c in 0..CHANNELS {
+            out[c] = self.offset[c] + acc[c];
         }
         let x = self.params.v * state.time();
         for c in [Channel::X, Channel::Contact1X, Channel::Contact2X] {
