@@ -215,6 +215,8 @@ pub struct Table<A: 'static> {
     by_vr: [Vec<usize>; 3],
     /// Per type: the accessor of each value reference (a dense copy for the get/set hot path).
     accesses: [Vec<A>; 3],
+    /// Per type: whether any variable can be set (asked on every set call).
+    settable: [bool; 3],
     /// The instantiation token, computed once from the description.
     token: OnceLock<String>,
 }
@@ -231,11 +233,13 @@ impl<A: Copy + 'static> Table<A> {
             by_vr[t].push(i);
             accesses[t].push(v.access);
         }
+        let settable = [0, 1, 2].map(|t| by_vr[t].iter().any(|&i| rows[i].settable()));
         Table {
             rows,
             vrs,
             by_vr,
             accesses,
+            settable,
             token: OnceLock::new(),
         }
     }
@@ -282,7 +286,7 @@ impl<A: Copy + 'static> Table<A> {
 
     /// Whether any variable of type `ty` can be set.
     pub fn has_settable(&self, ty: ScalarType) -> bool {
-        self.of_type(ty).any(|v| v.settable())
+        self.settable[ty.index()]
     }
 
     /// The instantiation token, computed by `make` the first time.

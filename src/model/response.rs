@@ -192,6 +192,27 @@ impl Outputs {
 /// Upper bound on the number of modes in a modal state (the eight vehicle modes).
 const MAX_MODES: usize = 8;
 
+/// The channels padded to whole AVX registers (the padding's coefficients are zero).
+const PADDED_CHANNELS: usize = 24;
+
+/// sum_r Re(coef[r][c] q_r) for every channel c at once, each sum in the order of the modes
+/// (compiled also for AVX2 and chosen at run time; the vectors run across the channels, so
+/// every processor gives the same bits).
+#[multiversion::multiversion(targets("x86_64+avx2+avx"))]
+fn channel_sums(
+    coef_re: &[[f64; PADDED_CHANNELS]; MAX_MODES],
+    coef_im: &[[f64; PADDED_CHANNELS]; MAX_MODES],
+    q: &[C64],
+) -> [f64; PADDED_CHANNELS] {
+    let mut acc = [0.0; PADDED_CHANNELS];
+    for ((kr, ki), q) in coef_re.iter().zip(coef_im).zip(q) {
+        for c in 0..PADDED_CHANNELS {
+            acc[c] += kr[c] * q.re - ki[c] * q.im;
+        }
+    }
+    acc
+}
+
 /// One vehicle mode as the response uses it.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Term {
@@ -219,8 +240,8 @@ pub struct FreeResponse {
     coef: [[C64; MAX_MODES]; CHANNELS],
     /// The same by mode, real and imaginary parts (coef_re[r][c]), for forming every channel at
     /// once: the sums run across the channels, each in the order of the modes.
-    coef_re: [[f64; CHANNELS]; MAX_MODES],
-    coef_im: [[f64; CHANNELS]; MAX_MODES],
+    coef_re: [[f64; PADDED_CHANNELS]; MAX_MODES],
+    coef_im: [[f64; PADDED_CHANNELS]; MAX_MODES],
     /// Static (and speed-independent) part of each channel; `X`-like channels add v t.
     offset: [f64; CHANNELS],
     /// The slowest spatial decay rate of the static rail field [1/m].
@@ -485,8 +506,12 @@ impl FreeResponse {
             terms,
             reps,
             coef,
-            coef_re: std::array::from_fn(|r| std::array::from_fn(|c| coef[c][r].re)),
-            coef_im: std::array::from_fn(|r| std::array::from_fn(|c| coef[c][r].im)),
+            coef_re: std::array::from_fn(|r| {
+                std::array::from_fn(|c| if c < CHANNELS { coef[c][r].re } else { 0.0 })
+            }),
+            coef_im: std::array::from_fn(|r| {
+                std::array::from_fn(|c| if c < CHANNELS { coef[c][r].im } else { 0.0 })
+            }),
             offset,
         })
     }
@@ -524,13 +549,7 @@ impl FreeResponse {
 
     /// Every output at the state's time, written into `into`.
     pub fn outputs_into(&self, state: &ModalState, into: &mut Outputs) {
-        let mut acc = [0.0; CHANNELS];
-        for r in 0..state.n {
-            let (q, kr, ki) = (state.q64[r], &self.coef_re[r], &self.coef_im[r]);
-            for c in 0..CHANNELS {
-                acc[c] += kr[c] * q.re - ki[c] * q.im;
-            }
-        }
+        let acc = channel_sums(&self.coef_re, &self.coef_im, &state.q64[..state.n]);
         let out = &mut into.0;
         for c in 0..CHANNELS {
             out[c] = self.offset[c] + acc[c];

@@ -75,6 +75,8 @@ pub struct ForcedState {
     /// Modal amplitudes, real and imaginary parts (zero in the padding).
     zr: Vec<f64>,
     zi: Vec<f64>,
+    /// True while every amplitude is zero (the state at rest: nothing to step or sum).
+    at_rest: bool,
     pub u: [f64; INPUTS],
     pub u_dot: [f64; INPUTS],
     /// The factors of the last step size.
@@ -190,14 +192,14 @@ impl ForcedState {
         assert!(k < self.n, "mode {k} of {}", self.n);
         self.zr[k] = z.re;
         self.zi[k] = z.im;
+        self.at_rest &= z == C64::new(0.0, 0.0);
     }
 }
 
 impl ForcedState {
     /// True when nothing is excited: the state is zero and so are the inputs.
     pub fn is_quiet(&self) -> bool {
-        self.u.iter().chain(&self.u_dot).all(|x| *x == 0.0)
-            && self.zr.iter().chain(&self.zi).all(|z| *z == 0.0)
+        self.at_rest && self.u.iter().chain(&self.u_dot).all(|x| *x == 0.0)
     }
 }
 
@@ -367,6 +369,7 @@ impl ForcedModel {
         ForcedState {
             n: self.lambda.len(),
             zr: vec![0.0; self.hot.padded],
+            at_rest: true,
             zi: vec![0.0; self.hot.padded],
             u: [0.0; INPUTS],
             u_dot: [0.0; INPUTS],
@@ -411,6 +414,10 @@ impl ForcedModel {
         };
         let drive = s.u.iter().any(|x| *x != 0.0);
         let ramp = s.u_dot.iter().any(|x| *x != 0.0);
+        if s.at_rest && !drive && !ramp {
+            return;
+        }
+        s.at_rest = false;
         kernels::step(
             &self.hot, f, &mut s.zr, &mut s.zi, &s.u, &s.u_dot, drive, ramp,
         );
