@@ -5,23 +5,20 @@
 use nalgebra::DMatrix;
 use num_complex::Complex64 as C64;
 
-/// An upper Hessenberg matrix stored by rows, row i from column i - 1 on.
+/// A real upper Hessenberg matrix stored by rows (n x n, zeros below the subdiagonal).
 pub(super) struct Hessenberg {
     n: usize,
-    /// Row-major n x n.
-    a: Vec<C64>,
+    a: Vec<f64>,
     /// max |a_ij|.
     max_abs: f64,
 }
 
 impl Hessenberg {
-    pub(super) fn new(n: usize, a: Vec<C64>) -> Hessenberg {
-        let max_abs = a.iter().map(|x| x.norm_sqr()).fold(0.0, f64::max).sqrt();
+    pub(super) fn new(n: usize, a: Vec<f64>) -> Hessenberg {
+        let max_abs = a.iter().fold(0.0_f64, |m, x| m.max(x.abs()));
         Hessenberg { n, a, max_abs }
     }
-}
 
-impl Hessenberg {
     /// The right and left eigenvectors of H for the eigenvalue mu by inverse iteration:
     /// (H - mu I) y_{k+1} = y_k and (H - mu I)^T z_{k+1} = z_k from one factorisation
     /// E (H - mu I) = U, E the product of the elimination steps (partial pivoting between
@@ -29,95 +26,183 @@ impl Hessenberg {
     /// pivot is replaced by one at rounding level, as inverse iteration needs. Both normalised
     /// to largest component 1.
     pub(super) fn eigenvectors(&self, mu: C64, iterations: usize) -> Option<(Vec<C64>, Vec<C64>)> {
-        let n = self.n;
-        let mut m = self.a.clone();
-        for i in 0..n {
-            m[i * n + i] -= mu;
-        }
-        // Rounding level of the matrix: max |h_ij| + |mu| (norms squared where only compared).
-        let scale = (self.max_abs + mu.norm()).max(1e-300);
-        let tiny = C64::new(1e-16 * scale, 0.0);
-        let tiny2 = tiny.re * tiny.re;
-        // Factor once: swaps[k] and multipliers f[k] of each elimination step.
-        let mut swaps = vec![false; n];
-        let mut f = vec![C64::new(0.0, 0.0); n];
-        for k in 0..n.saturating_sub(1) {
-            if m[(k + 1) * n + k].norm_sqr() > m[k * n + k].norm_sqr() {
-                for c in k..n {
-                    m.swap(k * n + c, (k + 1) * n + c);
-                }
-                swaps[k] = true;
-            }
-            if m[k * n + k].norm_sqr() < tiny2 {
-                m[k * n + k] = tiny;
-            }
-            let fk = m[(k + 1) * n + k] / m[k * n + k];
-            f[k] = fk;
-            if fk.norm_sqr() != 0.0 {
-                let (upper, lower) = m.split_at_mut((k + 1) * n);
-                let row_k = &upper[k * n..k * n + n];
-                let row_k1 = &mut lower[..n];
-                for c in k..n {
-                    row_k1[c] -= fk * row_k[c];
-                }
-            }
-        }
-        if m[n * n - 1].norm_sqr() < tiny2 {
-            m[n * n - 1] = tiny;
-        }
-        let normalise = |y: &mut Vec<C64>| {
-            let norm = y.iter().map(|c| c.norm_sqr()).fold(0.0, f64::max).sqrt();
-            if !(norm.is_finite() && norm > 0.0) {
-                return false;
-            }
-            let inv = 1.0 / norm;
-            for c in y.iter_mut() {
-                *c *= inv;
-            }
-            true
-        };
-        let mut y = vec![C64::new(1.0, 0.0); n];
-        let mut z = vec![C64::new(1.0, 0.0); n];
-        for _ in 0..iterations {
-            // y <- U^{-1} E y.
-            for k in 0..n.saturating_sub(1) {
-                if swaps[k] {
-                    y.swap(k, k + 1);
-                }
-                let t = y[k];
-                y[k + 1] -= f[k] * t;
-            }
-            for k in (0..n).rev() {
-                let row = &m[k * n..k * n + n];
-                let mut s = y[k];
-                for c in k + 1..n {
-                    s -= row[c] * y[c];
-                }
-                y[k] = s / row[k];
-            }
-            // z <- E^T U^{-T} z: forward substitution with U^T (by columns of U^T = rows of
-            // U), then the steps' transposes in reverse order.
-            for k in 0..n {
-                let t = z[k] / m[k * n + k];
-                z[k] = t;
-                let row = &m[k * n..k * n + n];
-                for c in k + 1..n {
-                    z[c] -= row[c] * t;
-                }
-            }
-            for k in (0..n.saturating_sub(1)).rev() {
-                let t = z[k + 1];
-                z[k] -= f[k] * t;
-                if swaps[k] {
-                    z.swap(k, k + 1);
-                }
-            }
-            if !(normalise(&mut y) && normalise(&mut z)) {
-                return None;
-            }
-        }
-        Some((y, z))
+        inverse_iteration(self, mu, iterations)
     }
+}
+
+/// Complex vectors and matrices by real and imaginary parts, so that the loops over columns
+/// run in vector registers.
+struct Parts {
+    re: Vec<f64>,
+    im: Vec<f64>,
+}
+
+impl Parts {
+    fn get(&self, k: usize) -> C64 {
+        C64::new(self.re[k], self.im[k])
+    }
+
+    fn set(&mut self, k: usize, z: C64) {
+        self.re[k] = z.re;
+        self.im[k] = z.im;
+    }
+
+    fn swap(&mut self, i: usize, j: usize) {
+        self.re.swap(i, j);
+        self.im.swap(i, j);
+    }
+
+    /// Normalised to largest component 1; false if that is not finite or zero.
+    fn normalise(&mut self) -> bool {
+        let norm = self
+            .re
+            .iter()
+            .zip(&self.im)
+            .fold(0.0_f64, |m, (r, i)| m.max(r * r + i * i))
+            .sqrt();
+        if !(norm.is_finite() && norm > 0.0) {
+            return false;
+        }
+        let inv = 1.0 / norm;
+        for x in self.re.iter_mut().chain(self.im.iter_mut()) {
+            *x *= inv;
+        }
+        true
+    }
+
+    fn to_complex(&self) -> Vec<C64> {
+        self.re
+            .iter()
+            .zip(&self.im)
+            .map(|(r, i)| C64::new(*r, *i))
+            .collect()
+    }
+}
+
+/// x -= f y over a stretch of columns, by parts.
+#[inline(always)]
+fn sub_scaled(xr: &mut [f64], xi: &mut [f64], yr: &[f64], yi: &[f64], f: C64) {
+    for (((xr, xi), yr), yi) in xr.iter_mut().zip(xi.iter_mut()).zip(yr).zip(yi) {
+        *xr -= f.re * yr - f.im * yi;
+        *xi -= f.re * yi + f.im * yr;
+    }
+}
+
+/// sum_c a_c b_c over a stretch, by parts, in four interleaved partial sums.
+#[inline(always)]
+fn dot(ar: &[f64], ai: &[f64], br: &[f64], bi: &[f64]) -> C64 {
+    const W: usize = 4;
+    let (mut sr, mut si) = ([0.0; W], [0.0; W]);
+    let n = ar.len();
+    let whole = n - n % W;
+    for c0 in (0..whole).step_by(W) {
+        for j in 0..W {
+            let c = c0 + j;
+            sr[j] += ar[c] * br[c] - ai[c] * bi[c];
+            si[j] += ar[c] * bi[c] + ai[c] * br[c];
+        }
+    }
+    let mut s = C64::new(
+        (sr[0] + sr[1]) + (sr[2] + sr[3]),
+        (si[0] + si[1]) + (si[2] + si[3]),
+    );
+    for c in whole..n {
+        s += C64::new(ar[c], ai[c]) * C64::new(br[c], bi[c]);
+    }
+    s
+}
+
+/// [`Hessenberg::eigenvectors`], compiled also for AVX2.
+#[multiversion::multiversion(targets("x86_64+avx2+avx"))]
+fn inverse_iteration(h: &Hessenberg, mu: C64, iterations: usize) -> Option<(Vec<C64>, Vec<C64>)> {
+    let n = h.n;
+    // M = H - mu I by parts.
+    let mut m = Parts {
+        re: h.a.clone(),
+        im: vec![0.0; n * n],
+    };
+    for i in 0..n {
+        m.re[i * n + i] -= mu.re;
+        m.im[i * n + i] = -mu.im;
+    }
+    // Rounding level of the matrix: max |h_ij| + |mu| (norms squared where only compared).
+    let scale = (h.max_abs + mu.norm()).max(1e-300);
+    let tiny = C64::new(1e-16 * scale, 0.0);
+    let tiny2 = tiny.re * tiny.re;
+    // Factor once: swaps[k] and multipliers f[k] of each elimination step.
+    let mut swaps = vec![false; n];
+    let mut f = vec![C64::new(0.0, 0.0); n];
+    for k in 0..n.saturating_sub(1) {
+        let (kk, k1k) = (k * n + k, (k + 1) * n + k);
+        if m.get(k1k).norm_sqr() > m.get(kk).norm_sqr() {
+            for c in k..n {
+                m.swap(k * n + c, (k + 1) * n + c);
+            }
+            swaps[k] = true;
+        }
+        if m.get(kk).norm_sqr() < tiny2 {
+            m.set(kk, tiny);
+        }
+        let fk = m.get(k1k) / m.get(kk);
+        f[k] = fk;
+        if fk.norm_sqr() != 0.0 {
+            let (ur, lr) = m.re.split_at_mut((k + 1) * n);
+            let (ui, li) = m.im.split_at_mut((k + 1) * n);
+            let cols = k..n;
+            sub_scaled(
+                &mut lr[cols.clone()],
+                &mut li[cols.clone()],
+                &ur[k * n..][cols.clone()],
+                &ui[k * n..][cols],
+                fk,
+            );
+        }
+    }
+    if m.get(n * n - 1).norm_sqr() < tiny2 {
+        m.set(n * n - 1, tiny);
+    }
+    let ones = || Parts {
+        re: vec![1.0; n],
+        im: vec![0.0; n],
+    };
+    let (mut y, mut z) = (ones(), ones());
+    for _ in 0..iterations {
+        // y <- U^{-1} E y.
+        for k in 0..n.saturating_sub(1) {
+            if swaps[k] {
+                y.swap(k, k + 1);
+            }
+            let t = y.get(k + 1) - f[k] * y.get(k);
+            y.set(k + 1, t);
+        }
+        for k in (0..n).rev() {
+            let row = k * n..k * n + n;
+            let (rr, ri) = (&m.re[row.clone()], &m.im[row]);
+            let s = y.get(k) - dot(&rr[k + 1..], &ri[k + 1..], &y.re[k + 1..], &y.im[k + 1..]);
+            y.set(k, s / C64::new(rr[k], ri[k]));
+        }
+        // z <- E^T U^{-T} z: forward substitution with U^T (by rows of U), then the steps'
+        // transposes in reverse order.
+        for k in 0..n {
+            let row = k * n..k * n + n;
+            let (rr, ri) = (&m.re[row.clone()], &m.im[row]);
+            let t = z.get(k) / C64::new(rr[k], ri[k]);
+            z.set(k, t);
+            let (zr, zi) = (&mut z.re[k + 1..], &mut z.im[k + 1..]);
+            sub_scaled(zr, zi, &rr[k + 1..], &ri[k + 1..], t);
+        }
+        for k in (0..n.saturating_sub(1)).rev() {
+            let t = z.get(k) - f[k] * z.get(k + 1);
+            z.set(k, t);
+            if swaps[k] {
+                z.swap(k, k + 1);
+            }
+        }
+        if !(y.normalise() && z.normalise()) {
+            return None;
+        }
+    }
+    Some((y.to_complex(), z.to_complex()))
 }
 
 /// Diagonal similarity scaling (Parlett and Reinsch, Numer. Math. 13 (1969) 293-304): returns
@@ -307,23 +392,41 @@ pub(super) fn hessenberg_eigenvalues(h: &DMatrix<f64>) -> Option<Vec<C64>> {
             let z = r / s;
             q /= p;
             r /= p;
-            for j in k..=last {
-                let mut t = a[at(k, j)] + q * a[at(k + 1, j)];
-                if not_last {
-                    t += r * a[at(k + 2, j)];
-                    a[at(k + 2, j)] -= t * z;
+            // Rows k, k + 1 (and k + 2) from column k on: slices, so the loop runs across the
+            // columns without index checks.
+            let (row_k, below) = a[k * n..].split_at_mut(n);
+            let (row_k1, below) = below.split_at_mut(n);
+            let cols = k..=last;
+            if not_last {
+                let row_k2 = &mut below[..n];
+                for ((a0, a1), a2) in row_k[cols.clone()]
+                    .iter_mut()
+                    .zip(&mut row_k1[cols.clone()])
+                    .zip(&mut row_k2[cols])
+                {
+                    let t = *a0 + q * *a1 + r * *a2;
+                    *a2 -= t * z;
+                    *a1 -= t * y;
+                    *a0 -= t * x;
                 }
-                a[at(k + 1, j)] -= t * y;
-                a[at(k, j)] -= t * x;
+            } else {
+                for (a0, a1) in row_k[cols.clone()].iter_mut().zip(&mut row_k1[cols]) {
+                    let t = *a0 + q * *a1;
+                    *a1 -= t * y;
+                    *a0 -= t * x;
+                }
             }
+            // Columns k, k + 1 (and k + 2) of rows l to k + 3.
+            let width = if not_last { 3 } else { 2 };
             for i in l..=last.min(k + 3) {
-                let mut t = x * a[at(i, k)] + y * a[at(i, k + 1)];
+                let c = &mut a[i * n + k..i * n + k + width];
+                let mut t = x * c[0] + y * c[1];
                 if not_last {
-                    t += z * a[at(i, k + 2)];
-                    a[at(i, k + 2)] -= t * r;
+                    t += z * c[2];
+                    c[2] -= t * r;
                 }
-                a[at(i, k + 1)] -= t * q;
-                a[at(i, k)] -= t;
+                c[1] -= t * q;
+                c[0] -= t;
             }
         }
     }
@@ -342,12 +445,7 @@ mod tests {
             ((r * 7 + c * 3) % 11) as f64 - 5.0 + if r == c { 3.0 } else { 0.0 }
         });
         let (q, h) = a.clone().hessenberg().unpack();
-        let hess = Hessenberg::new(
-            n,
-            (0..n * n)
-                .map(|k| C64::new(h[(k / n, k % n)], 0.0))
-                .collect(),
-        );
+        let hess = Hessenberg::new(n, (0..n * n).map(|k| h[(k / n, k % n)]).collect());
         let ac = a.map(|x| C64::new(x, 0.0));
         for lam in a.complex_eigenvalues().iter() {
             let (y, _) = hess.eigenvectors(*lam, 2).expect("converges");

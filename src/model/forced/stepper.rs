@@ -240,12 +240,7 @@ impl ForcedModel {
         // The modes in a canonical order (by frequency, then damping), not the solver's.
         reps.sort_by(|a, b| a.im.total_cmp(&b.im).then(b.re.total_cmp(&a.re)));
         // Eigenvectors by inverse iteration on the Hessenberg form.
-        let hess = Hessenberg::new(
-            n,
-            (0..n * n)
-                .map(|k| C64::new(h[(k / n, k % n)], 0.0))
-                .collect(),
-        );
+        let hess = Hessenberg::new(n, (0..n * n).map(|k| h[(k / n, k % n)]).collect());
         // Right and left eigenvectors of the balanced matrix, v = Q y and w = Q z (those of A
         // are D v and D^{-1} w); everything below stays in the balanced coordinates, where
         // they are well conditioned. With distinct eigenvalues w_j^T v_k = 0 for j != k, so the
