@@ -88,16 +88,23 @@ pub struct ForcedState {
 }
 
 /// Per mode k, for one step size h: e^{lambda_k h}, h phi_1(lambda_k h) and
-/// h^2 phi_2(lambda_k h), by real and imaginary parts, padded to whole blocks.
+/// h^2 phi_2(lambda_k h), by real and imaginary parts, in blocks of [`LANES`] modes (the
+/// padding's factors are zero).
 #[derive(Debug, Clone, PartialEq)]
 struct Factors {
     h: f64,
-    er: Vec<f64>,
-    ei: Vec<f64>,
-    f1r: Vec<f64>,
-    f1i: Vec<f64>,
-    f2r: Vec<f64>,
-    f2i: Vec<f64>,
+    blocks: Vec<FactorBlock>,
+}
+
+/// The factors of one block of modes.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct FactorBlock {
+    er: [f64; LANES],
+    ei: [f64; LANES],
+    f1r: [f64; LANES],
+    f1i: [f64; LANES],
+    f2r: [f64; LANES],
+    f2i: [f64; LANES],
 }
 
 impl Factors {
@@ -105,24 +112,30 @@ impl Factors {
     fn new(lambda: &[C64], padded: usize, h: f64) -> Factors {
         let mut f = Factors {
             h,
-            er: vec![0.0; padded],
-            ei: vec![0.0; padded],
-            f1r: vec![0.0; padded],
-            f1i: vec![0.0; padded],
-            f2r: vec![0.0; padded],
-            f2i: vec![0.0; padded],
+            blocks: vec![FactorBlock::default(); padded / LANES],
         };
         for (k, lam) in lambda.iter().enumerate() {
             let z = lam * h;
-            let (e, f1, f2) = (z.exp(), h * phi1(z), h * h * phi2(z));
-            f.er[k] = e.re;
-            f.ei[k] = e.im;
-            f.f1r[k] = f1.re;
-            f.f1i[k] = f1.im;
-            f.f2r[k] = f2.re;
-            f.f2i[k] = f2.im;
+            f.set(k, [z.exp(), h * phi1(z), h * h * phi2(z)]);
         }
         f
+    }
+
+    /// e, f1, f2 of mode k.
+    fn get(&self, k: usize) -> [C64; 3] {
+        let (b, j) = (&self.blocks[k / LANES], k % LANES);
+        [
+            C64::new(b.er[j], b.ei[j]),
+            C64::new(b.f1r[j], b.f1i[j]),
+            C64::new(b.f2r[j], b.f2i[j]),
+        ]
+    }
+
+    fn set(&mut self, k: usize, [e, f1, f2]: [C64; 3]) {
+        let (b, j) = (&mut self.blocks[k / LANES], k % LANES);
+        (b.er[j], b.ei[j]) = (e.re, e.im);
+        (b.f1r[j], b.f1i[j]) = (f1.re, f1.im);
+        (b.f2r[j], b.f2i[j]) = (f2.re, f2.im);
     }
 
     /// The factors of h + delta from those of h, with max |lambda| |delta| < 1e-9: the first
@@ -133,15 +146,8 @@ impl Factors {
         let mut f = self.clone();
         f.h = h;
         for (k, lam) in lambda.iter().enumerate() {
-            let e = C64::new(self.er[k], self.ei[k]);
-            let f1 = C64::new(self.f1r[k], self.f1i[k]);
-            let (de, df1, df2) = (e * lam * delta, e * delta, f1 * delta);
-            f.er[k] += de.re;
-            f.ei[k] += de.im;
-            f.f1r[k] += df1.re;
-            f.f1i[k] += df1.im;
-            f.f2r[k] += df2.re;
-            f.f2i[k] += df2.im;
+            let [e, f1, f2] = self.get(k);
+            f.set(k, [e + e * lam * delta, f1 + e * delta, f2 + f1 * delta]);
         }
         f
     }
@@ -156,15 +162,22 @@ pub const LANES: usize = 8;
 struct Tables {
     /// Modes padded to a multiple of [`LANES`].
     padded: usize,
-    /// beta_re[i * padded + k]: input i's drive of mode k.
-    beta_re: Vec<f64>,
-    beta_im: Vec<f64>,
+    /// Per block of modes, input i's drive of mode k0 + j: beta[b].re[i][j] (zero in the
+    /// padding).
+    beta: Vec<BetaBlock>,
     /// out_re[k * OUTPUTS + o] = Re out[o][k].
     out_re: Vec<f64>,
     out_im: Vec<f64>,
     /// The columns of d (rate false) and d1 (rate true) that are not zero (8 of the 12 for the
     /// defaults): input i's feed-through to every output.
     feed: Vec<FeedColumn>,
+}
+
+/// Every input's drive of one block of modes, by real and imaginary parts.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct BetaBlock {
+    re: [[f64; LANES]; INPUTS],
+    im: [[f64; LANES]; INPUTS],
 }
 
 /// Input i's (or its rate's) feed-through to every output.
@@ -302,22 +315,16 @@ impl ForcedModel {
             std::array::from_fn(|o| std::array::from_fn(|i| r.d[(o, i)]));
         let d1: [[f64; INPUTS]; OUTPUTS] =
             std::array::from_fn(|o| std::array::from_fn(|i| r.d1[(o, i)]));
-        let by_input = |part: fn(C64) -> f64| {
-            (0..INPUTS * padded)
-                .map(|j| {
-                    let (i, k) = (j / padded, j % padded);
-                    if k < m {
-                        part(beta[k][i])
-                    } else {
-                        0.0
-                    }
-                })
-                .collect()
-        };
+        let mut beta_blocks = vec![BetaBlock::default(); padded / LANES];
+        for (k, b) in beta.iter().enumerate() {
+            for i in 0..INPUTS {
+                beta_blocks[k / LANES].re[i][k % LANES] = b[i].re;
+                beta_blocks[k / LANES].im[i][k % LANES] = b[i].im;
+            }
+        }
         let hot = Tables {
             padded,
-            beta_re: by_input(|c| c.re),
-            beta_im: by_input(|c| c.im),
+            beta: beta_blocks,
             out_re: (0..OUTPUTS * m)
                 .map(|j| out[j % OUTPUTS][j / OUTPUTS].re)
                 .collect(),
@@ -538,8 +545,16 @@ mod tests {
             let h2 = h + delta;
             let shifted = base.shifted(&m.lambda, h2);
             let full = Factors::new(&m.lambda, m.hot.padded, h2);
-            let parts =
-                |f: &Factors| [&f.er, &f.ei, &f.f1r, &f.f1i, &f.f2r, &f.f2i].map(|v| v.clone());
+            let parts = |f: &Factors| {
+                let all: Vec<[C64; 3]> = (0..m.modes()).map(|k| f.get(k)).collect();
+                [0, 1, 2].map(|p| {
+                    let part = all.iter().map(|x| x[p]);
+                    part.clone()
+                        .map(|c| c.re)
+                        .chain(part.map(|c| c.im))
+                        .collect::<Vec<f64>>()
+                })
+            };
             for (a, b) in parts(&shifted).iter().zip(parts(&full).iter()) {
                 let scale = b.iter().fold(0.0_f64, |s, x| s.max(x.abs()));
                 for (x, y) in a.iter().zip(b) {

@@ -5,25 +5,15 @@
 
 use multiversion::multiversion;
 
-use super::{Factors, Tables, INPUTS, LANES, OUTPUTS};
+use super::{BetaBlock, Factors, Tables, INPUTS, LANES, OUTPUTS};
 
 type Block = [f64; LANES];
 
-/// The block of `v` starting at mode `k0`.
+/// sum_i beta_{k i} x_i for one block of modes, real and imaginary parts.
 #[inline(always)]
-fn block(v: &[f64], k0: usize) -> Block {
-    let mut b = [0.0; LANES];
-    b.copy_from_slice(&v[k0..k0 + LANES]);
-    b
-}
-
-/// sum_i beta_{k i} x_i for the block of modes at k0, real and imaginary parts.
-#[inline(always)]
-fn drive(t: &Tables, k0: usize, x: &[f64; INPUTS]) -> (Block, Block) {
+fn drive(b: &BetaBlock, x: &[f64; INPUTS]) -> (Block, Block) {
     let (mut ar, mut ai) = ([0.0; LANES], [0.0; LANES]);
-    for (i, xi) in x.iter().enumerate() {
-        let br = block(&t.beta_re, i * t.padded + k0);
-        let bi = block(&t.beta_im, i * t.padded + k0);
+    for ((br, bi), xi) in b.re.iter().zip(&b.im).zip(x) {
         for j in 0..LANES {
             ar[j] += br[j] * xi;
             ai[j] += bi[j] * xi;
@@ -32,8 +22,23 @@ fn drive(t: &Tables, k0: usize, x: &[f64; INPUTS]) -> (Block, Block) {
     (ar, ai)
 }
 
+/// n += g a for complex n, g, a by parts.
+#[inline(always)]
+fn add_product(
+    nr: &mut Block,
+    ni: &mut Block,
+    (gr, gi): (&Block, &Block),
+    (ar, ai): (Block, Block),
+) {
+    for j in 0..LANES {
+        nr[j] += gr[j] * ar[j] - gi[j] * ai[j];
+        ni[j] += gr[j] * ai[j] + gi[j] * ar[j];
+    }
+}
+
 /// zeta_k <- e_k zeta_k + f1_k (beta_k . u) + f2_k (beta_k . u'), every mode (the padding's
-/// factors and drives are zero, so it stays zero).
+/// factors and drives are zero, so it stays zero). Block by block: every array of the loop is
+/// a whole block, so nothing is index-checked inside it.
 #[allow(clippy::too_many_arguments)]
 #[multiversion(targets("x86_64+avx2+avx"))]
 pub(super) fn step(
@@ -46,32 +51,24 @@ pub(super) fn step(
     with_u: bool,
     with_rate: bool,
 ) {
-    for k0 in (0..t.padded).step_by(LANES) {
-        let (r, i) = (block(zr, k0), block(zi, k0));
-        let (er, ei) = (block(&f.er, k0), block(&f.ei, k0));
+    let blocks = zr
+        .chunks_exact_mut(LANES)
+        .zip(zi.chunks_exact_mut(LANES))
+        .zip(f.blocks.iter().zip(&t.beta));
+    for ((zr, zi), (fb, bb)) in blocks {
         let (mut nr, mut ni) = ([0.0; LANES], [0.0; LANES]);
         for j in 0..LANES {
-            nr[j] = er[j] * r[j] - ei[j] * i[j];
-            ni[j] = er[j] * i[j] + ei[j] * r[j];
+            nr[j] = fb.er[j] * zr[j] - fb.ei[j] * zi[j];
+            ni[j] = fb.er[j] * zi[j] + fb.ei[j] * zr[j];
         }
         if with_u {
-            let (ar, ai) = drive(t, k0, u);
-            let (gr, gi) = (block(&f.f1r, k0), block(&f.f1i, k0));
-            for j in 0..LANES {
-                nr[j] += gr[j] * ar[j] - gi[j] * ai[j];
-                ni[j] += gr[j] * ai[j] + gi[j] * ar[j];
-            }
+            add_product(&mut nr, &mut ni, (&fb.f1r, &fb.f1i), drive(bb, u));
         }
         if with_rate {
-            let (ar, ai) = drive(t, k0, u_dot);
-            let (gr, gi) = (block(&f.f2r, k0), block(&f.f2i, k0));
-            for j in 0..LANES {
-                nr[j] += gr[j] * ar[j] - gi[j] * ai[j];
-                ni[j] += gr[j] * ai[j] + gi[j] * ar[j];
-            }
+            add_product(&mut nr, &mut ni, (&fb.f2r, &fb.f2i), drive(bb, u_dot));
         }
-        zr[k0..k0 + LANES].copy_from_slice(&nr);
-        zi[k0..k0 + LANES].copy_from_slice(&ni);
+        zr.copy_from_slice(&nr);
+        zi.copy_from_slice(&ni);
     }
 }
 
@@ -93,9 +90,12 @@ pub(super) fn outputs(
             acc[o] += f.column[o] * x;
         }
     }
-    for (k, (r, i)) in zr.iter().zip(zi).enumerate() {
-        let cr = &t.out_re[k * OUTPUTS..(k + 1) * OUTPUTS];
-        let ci = &t.out_im[k * OUTPUTS..(k + 1) * OUTPUTS];
+    let modes = zr.iter().zip(zi).zip(
+        t.out_re
+            .chunks_exact(OUTPUTS)
+            .zip(t.out_im.chunks_exact(OUTPUTS)),
+    );
+    for ((r, i), (cr, ci)) in modes {
         for o in 0..OUTPUTS {
             acc[o] += cr[o] * r - ci[o] * i;
         }
