@@ -224,7 +224,8 @@ impl TrackIrregularity {
     /// r and its x-derivatives under wheel i, and x', x'' of its contact point.
     fn wheel(&self, profile: &Profile, i: usize) -> (Jet, [f64; 2]) {
         let c = &self.contacts[i];
-        (profile.jet(c.x), c.rates(self.clock.elapsed()))
+        let rates = c.rates(self.clock.elapsed());
+        (profile.jet_toward(c.x, rates[0]), rates)
     }
 
     fn needs_profile(rows: &[Access]) -> bool {

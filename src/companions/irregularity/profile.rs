@@ -10,7 +10,8 @@
 //!   +-2 d / a: the dip angle that rail-joint studies characterise a dipped joint by (e.g.
 //!   Jenkins et al., "The effect of track and vehicle parameters on wheel/rail vertical dynamic
 //!   forces", Railway Engineering Journal 3 (1974)), here 2 alpha = 4 d / a in total. At the
-//!   joint itself r' is taken as 0, the mean of its two sides;
+//!   joint itself the slope is that of the side the wheel moves into ([`Profile::jet_toward`]),
+//!   the one that holds over the next step (0 for a wheel at rest, the mean of the sides);
 //! - **sinusoid**: r = A sin(2 pi (x - x0) / lambda) everywhere;
 //! - **random**: a sum of harmonics sampling a spectrum ([`super::spectra`]).
 
@@ -42,6 +43,20 @@ pub enum Profile {
 }
 
 impl Profile {
+    /// r(x) and its first three derivatives, for a wheel moving in the direction of the sign
+    /// of `direction` (its velocity): at a point where the slope jumps (a dipped joint's cusp),
+    /// the derivatives of the side it moves into; elsewhere [`Profile::jet`].
+    pub fn jet_toward(&self, x: f64, direction: f64) -> Jet {
+        if let Profile::DippedJoint { x0, length, depth } = *self {
+            let a = 0.5 * length;
+            if x - (x0 + a) == 0.0 && direction != 0.0 {
+                let side = direction.signum();
+                return [depth, -2.0 * depth / a * side, 2.0 * depth / (a * a), 0.0];
+            }
+        }
+        self.jet(x)
+    }
+
     /// r(x) and its first three derivatives.
     pub fn jet(&self, x: f64) -> Jet {
         let tau = std::f64::consts::TAU;
@@ -191,6 +206,22 @@ mod tests {
         assert!(p.jet(1e-9)[0] < 1e-20 && p.jet(1e-9)[1].abs() < 1e-11);
         assert_eq!(p.jet(-0.1), [0.0; 4]);
         assert_eq!(p.jet(6.1), [0.0; 4]);
+        // On the cusp: the mean of the sides at rest, the side ahead when moving (the limit
+        // of the slope from that side).
+        assert_eq!(p.jet_toward(3.0, 0.0)[1], 0.0);
+        for dir in [30.0_f64, -30.0] {
+            let ahead = p.jet(3.0 + 1e-9 * dir.signum());
+            let on = p.jet_toward(3.0, dir);
+            assert_eq!(on[0], 3e-3);
+            assert!(
+                (on[1] - ahead[1]).abs() < 1e-11,
+                "{dir}: {} vs {}",
+                on[1],
+                ahead[1]
+            );
+            assert_eq!(on[2], ahead[2]);
+        }
+        assert_eq!(p.jet_toward(2.0, 30.0), p.jet(2.0));
         check_derivatives(&p, &[0.5, 2.0, 4.0, 5.5], [1e-3, 1e-3, 1e-3]);
     }
 
