@@ -68,6 +68,7 @@ impl Dd {
         Dd { hi, lo }
     }
 
+    #[inline]
     fn mul_dd(self, b: Dd) -> Dd {
         let p = two_prod(self.hi, b.hi);
         let e = p.lo + (self.hi * b.lo + self.lo * b.hi);
@@ -157,6 +158,7 @@ impl Dd {
 
 impl std::ops::Add for Dd {
     type Output = Dd;
+    #[inline]
     fn add(self, b: Dd) -> Dd {
         self.add_dd(b)
     }
@@ -164,6 +166,7 @@ impl std::ops::Add for Dd {
 
 impl std::ops::Neg for Dd {
     type Output = Dd;
+    #[inline]
     fn neg(self) -> Dd {
         Dd {
             hi: -self.hi,
@@ -174,6 +177,7 @@ impl std::ops::Neg for Dd {
 
 impl std::ops::Sub for Dd {
     type Output = Dd;
+    #[inline]
     fn sub(self, b: Dd) -> Dd {
         self.add_dd(-b)
     }
@@ -181,6 +185,7 @@ impl std::ops::Sub for Dd {
 
 impl std::ops::Mul for Dd {
     type Output = Dd;
+    #[inline]
     fn mul(self, b: Dd) -> Dd {
         self.mul_dd(b)
     }
@@ -202,6 +207,7 @@ impl DdComplex {
     }
 
     /// Rounded to f64 parts.
+    #[inline]
     pub fn to_c64(self) -> C64 {
         C64::new(self.re.hi + self.re.lo, self.im.hi + self.im.lo)
     }
@@ -209,6 +215,7 @@ impl DdComplex {
 
 impl std::ops::Mul for DdComplex {
     type Output = DdComplex;
+    #[inline]
     fn mul(self, b: DdComplex) -> DdComplex {
         DdComplex {
             re: self.re * b.re - self.im * b.im,

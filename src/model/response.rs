@@ -192,6 +192,20 @@ impl Outputs {
 /// Upper bound on the number of modes in a modal state (the eight vehicle modes).
 const MAX_MODES: usize = 8;
 
+/// q_r <- q_r e^{w_r h} in double-double for the modes whose amplitude is not zero (exactly
+/// zero: norm_sqr would underflow for amplitudes below 1e-154). Compiled also with the fused
+/// multiply-add that the error-free products use (without it each is a library call); the
+/// products are exact either way, so the bits are the same.
+#[multiversion::multiversion(targets("x86_64+avx2+avx+fma"))]
+fn advance_modes(q: &mut [DdComplex], q64: &mut [C64], factor: &[DdComplex]) {
+    for ((q, q64), e) in q.iter_mut().zip(q64.iter_mut()).zip(factor) {
+        if *q64 != C64::new(0.0, 0.0) {
+            *q = *q * *e;
+            *q64 = q.to_c64();
+        }
+    }
+}
+
 /// The channels padded to whole AVX registers (the padding's coefficients are zero).
 const PADDED_CHANNELS: usize = 24;
 
@@ -328,13 +342,11 @@ impl ModalState {
                 });
             }
         }
-        for r in 0..self.n {
-            // Exactly zero (norm_sqr would underflow for amplitudes below 1e-154).
-            if self.q64[r] != C64::new(0.0, 0.0) {
-                self.q[r] = self.q[r] * self.cache[r];
-                self.q64[r] = self.q[r].to_c64();
-            }
-        }
+        advance_modes(
+            &mut self.q[..self.n],
+            &mut self.q64[..self.n],
+            &self.cache[..self.n],
+        );
         self.time = self.time + Dd::new(h);
         Ok(())
     }
