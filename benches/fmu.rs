@@ -31,11 +31,24 @@ fn instantiated(cb: &fmi2CallbackFunctions) -> fmi2Component {
 }
 
 fn initialised(cb: &fmi2CallbackFunctions) -> fmi2Component {
+    initialised_with(cb, &[])
+}
+
+/// Initialised after setting the named Real parameters.
+fn initialised_with(cb: &fmi2CallbackFunctions, set: &[(&str, f64)]) -> fmi2Component {
     let c = instantiated(cb);
-    let vr = [0u32; 0];
-    // SAFETY: a live instance.
+    let vr: Vec<u32> = set
+        .iter()
+        .map(|(name, _)| {
+            variables::reals()
+                .position(|v| v.name == *name)
+                .expect("a Real variable") as u32
+        })
+        .collect();
+    let values: Vec<f64> = set.iter().map(|(_, x)| *x).collect();
+    // SAFETY: a live instance; arrays of the stated lengths.
     unsafe {
-        fmi2SetReal(c, vr.as_ptr(), 0, null());
+        fmi2SetReal(c, vr.as_ptr(), vr.len(), values.as_ptr());
         fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0);
         fmi2EnterInitializationMode(c);
         fmi2ExitInitializationMode(c);
@@ -66,8 +79,9 @@ fn step_and_outputs(c: &mut Criterion) {
         })
     });
     // Every input set with its rate before each step (a master coupling irregularity,
-    // controller and forces), then every output.
-    let fmu_in = initialised(&cb);
+    // controller and forces), then every output; released from offsets, so that the paper's
+    // modes move as well (with the defaults the free part is at rest).
+    let fmu_in = initialised_with(&cb, &[("initial.z1", 1e-3), ("initial.z2", 5e-4)]);
     let inputs: Vec<u32> = variables::reals()
         .enumerate()
         .filter(|(_, v)| v.causality == Causality::Input)

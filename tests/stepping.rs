@@ -13,11 +13,54 @@ fn response() -> FreeResponse {
 }
 
 /// Largest relative difference of the modal amplitudes (each against its own size).
+/// The largest relative difference of the modal amplitudes, relative to at least 1e-230 (the
+/// stepped state sets amplitudes below NEGLIGIBLE_AMPLITUDE = 1e-250 to zero; the amplitudes
+/// of a release are of order 1e-3).
 fn amplitude_error(a: &ModalState, b: &ModalState) -> f64 {
     a.amplitudes()
         .zip(b.amplitudes())
-        .map(|((_, qa), (_, qb))| (qa - qb).norm() / qb.norm())
+        .map(|((_, qa), (_, qb))| (qa - qb).norm() / qb.norm().max(1e-230))
         .fold(0.0, f64::max)
+}
+
+/// A long run: every amplitude decays through the range where it would become subnormal; the
+/// stepped state has none (they are set to zero below 1e-250) and still equals the direct
+/// evaluation, and a mode once zero stays zero.
+#[test]
+fn decayed_amplitudes_become_zero_instead_of_subnormal() {
+    use trackvehicle::model::response::NEGLIGIBLE_AMPLITUDE;
+    let r = response();
+    let mut s = r.state_at(0.0);
+    let h = 0.05;
+    let mut zeros_before = 0;
+    for k in 1..=60_000u32 {
+        s.step(h).unwrap();
+        let zeros = s
+            .amplitudes()
+            .filter(|(_, q)| q.re == 0.0 && q.im == 0.0)
+            .count();
+        assert!(zeros >= zeros_before, "a zero mode came back at step {k}");
+        zeros_before = zeros;
+        for (_, q) in s.amplitudes() {
+            for part in [q.re, q.im] {
+                assert!(
+                    part == 0.0 || part.is_normal(),
+                    "subnormal amplitude {part:e} at step {k}"
+                );
+                assert!(part == 0.0 || q.re.abs().max(q.im.abs()) >= NEGLIGIBLE_AMPLITUDE);
+            }
+        }
+        if k % 10_000 == 0 {
+            let direct = r.state_at(f64::from(k) * h);
+            let err = amplitude_error(&s, &direct);
+            assert!(err < 1e-11, "{err:e} at t = {} s", f64::from(k) * h);
+        }
+    }
+    assert_eq!(
+        zeros_before,
+        s.amplitudes().count(),
+        "every mode has decayed to zero"
+    );
 }
 
 #[test]

@@ -192,16 +192,27 @@ impl Outputs {
 /// Upper bound on the number of modes in a modal state (the eight vehicle modes).
 const MAX_MODES: usize = 8;
 
+/// A modal amplitude below this (in both parts) is set to zero: its share of any output is
+/// below 1e-240 in SI units, and a decaying amplitude would otherwise pass through the
+/// subnormal numbers, whose arithmetic costs a hundred times more (after half an hour of
+/// simulated time for the slowest mode of the defaults).
+pub const NEGLIGIBLE_AMPLITUDE: f64 = 1e-250;
+
 /// q_r <- q_r e^{w_r h} in double-double for the modes whose amplitude is not zero (exactly
-/// zero: norm_sqr would underflow for amplitudes below 1e-154). Compiled also with the fused
-/// multiply-add that the error-free products use (without it each is a library call); the
-/// products are exact either way, so the bits are the same.
+/// zero: norm_sqr would underflow for amplitudes below 1e-154); a negligible result becomes
+/// zero. Compiled also with the fused multiply-add that the error-free products use (without
+/// it each is a library call); the products are exact either way, so the bits are the same.
 #[multiversion::multiversion(targets("x86_64+avx2+avx+fma"))]
 fn advance_modes(q: &mut [DdComplex], q64: &mut [C64], factor: &[DdComplex]) {
+    let zero = C64::new(0.0, 0.0);
     for ((q, q64), e) in q.iter_mut().zip(q64.iter_mut()).zip(factor) {
-        if *q64 != C64::new(0.0, 0.0) {
+        if *q64 != zero {
             *q = *q * *e;
             *q64 = q.to_c64();
+            if q64.re.abs().max(q64.im.abs()) < NEGLIGIBLE_AMPLITUDE {
+                *q = DdComplex::from_c64(zero);
+                *q64 = zero;
+            }
         }
     }
 }

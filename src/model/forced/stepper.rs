@@ -419,10 +419,12 @@ impl ForcedModel {
         if s.at_rest && !drive && !ramp {
             return;
         }
-        s.at_rest = false;
         kernels::step(
             &self.hot, f, &mut s.zr, &mut s.zi, &s.u, &s.u_dot, drive, ramp,
         );
+        // Without inputs the amplitudes decay until they are negligible (then zero, see the
+        // kernel), and the state is at rest again; with inputs it is not.
+        s.at_rest = !drive && !ramp && s.zr.iter().chain(&s.zi).all(|x| *x == 0.0);
         if ramp {
             for i in 0..INPUTS {
                 s.u[i] += h * s.u_dot[i];
@@ -607,5 +609,35 @@ mod tests {
         for i in 0..INPUTS {
             assert_eq!(s.u[i], before.u[i] + h * before.u_dot[i]);
         }
+    }
+
+    /// After the inputs stop, the forced amplitudes decay to zero without passing through the
+    /// subnormal numbers, and the state is at rest again (nothing left to step).
+    #[test]
+    fn decayed_forced_amplitudes_become_zero_and_the_state_rests() {
+        use crate::model::response::NEGLIGIBLE_AMPLITUDE;
+        let m = default_model();
+        let mut s = m.quiet();
+        s.u = [1e-3, -2e-3, 10.0, 20.0, -30.0, 40.0];
+        m.step(&mut s, 1e-3);
+        s.u = [0.0; INPUTS];
+        assert!(!s.is_quiet());
+        let mut k = 0;
+        while !s.is_quiet() {
+            m.step(&mut s, 0.05);
+            for part in s.zr.iter().chain(&s.zi) {
+                assert!(
+                    *part == 0.0 || part.abs() >= NEGLIGIBLE_AMPLITUDE,
+                    "{part:e}"
+                );
+            }
+            k += 1;
+            assert!(
+                k < 100_000,
+                "still not at rest after {} s",
+                f64::from(k) * 0.05
+            );
+        }
+        assert!(s.zr.iter().chain(&s.zi).all(|x| *x == 0.0));
     }
 }

@@ -6,6 +6,7 @@
 use multiversion::multiversion;
 
 use super::{BetaBlock, Factors, Tables, INPUTS, LANES, OUTPUTS};
+use crate::model::response::NEGLIGIBLE_AMPLITUDE;
 
 type Block = [f64; LANES];
 
@@ -37,7 +38,7 @@ fn add_product(
 }
 
 /// zeta_k <- e_k zeta_k + f1_k (beta_k . u) + f2_k (beta_k . u'), every mode (the padding's
-/// factors and drives are zero, so it stays zero). Block by block: every array of the loop is
+/// factors and drives are zero, so it stays zero); a negligible part becomes zero. Block by block: every array of the loop is
 /// a whole block, so nothing is index-checked inside it.
 #[allow(clippy::too_many_arguments)]
 #[multiversion(targets("x86_64+avx2+avx"))]
@@ -66,6 +67,19 @@ pub(super) fn step(
         }
         if with_rate {
             add_product(&mut nr, &mut ni, (&fb.f2r, &fb.f2i), drive(bb, u_dot));
+        }
+        // Negligible amplitudes become zero (see NEGLIGIBLE_AMPLITUDE: no subnormal numbers).
+        for j in 0..LANES {
+            nr[j] = if nr[j].abs() < NEGLIGIBLE_AMPLITUDE {
+                0.0
+            } else {
+                nr[j]
+            };
+            ni[j] = if ni[j].abs() < NEGLIGIBLE_AMPLITUDE {
+                0.0
+            } else {
+                ni[j]
+            };
         }
         zr.copy_from_slice(&nr);
         zi.copy_from_slice(&ni);
