@@ -29,15 +29,17 @@ C_SKY = 4e4                                 # SkyhookController's default gain
 STEP = 5e-4
 
 
-def dipped_joint(x, x0=X0, length=LENGTH, depth=DEPTH):
+def dipped_joint(x, x0=X0, length=LENGTH, depth=DEPTH, direction=1.0):
     """r and r' of the dipped joint of docs/companions.md: r = d (1 - |x - x_j|/a)^2 over
-    [x0, x0 + L], x_j = x0 + L/2, a = L/2; r' = 0 at the joint itself."""
+    [x0, x0 + L], x_j = x0 + L/2, a = L/2; at the joint itself r' is the slope of the side a
+    wheel moving in `direction` (its sign) moves into."""
     x = np.asarray(x, dtype=float)
     a = length / 2
     s = x - (x0 + a)
     inside = (x >= x0) & (x <= x0 + length)
     r = np.where(inside, depth * (1 - np.abs(s) / a) ** 2, 0.0)
-    slope = np.where(inside, -2 * depth / a * (1 - np.abs(s) / a) * np.sign(s), 0.0)
+    side = np.where(s == 0, np.sign(direction), np.sign(s))
+    slope = np.where(inside, -2 * depth / a * (1 - np.abs(s) / a) * side, 0.0)
     return r, slope
 
 
@@ -175,6 +177,9 @@ def test_without_the_controller_the_contact_forces_are_the_vehicle_fed_the_profi
     for i, lever in ((1, l1), (2, -l2)):
         r, slope = dipped_joint(v * t + lever)
         inputs[f"irregularity{i}.r"], rates[f"irregularity{i}.r"] = r, slope * v
+    # A communication point falls on the leading wheel's joint here: the profile's slope there
+    # is the side ahead (the one that holds over the next step).
+    assert np.any(v * t + l1 == X0 + LENGTH / 2)
     alone = replay(slave, t, inputs, rates, start_values=vehicle)
     assert_matches(alone, run, ["contact1.F", "contact2.F", "carbody.z_ddot", "wheelset1.Z",
                                 "wheelset2.Z_dot"], rtol=1e-12, what="profile fed directly ")
