@@ -39,11 +39,7 @@ fn initialised_with(cb: &fmi2CallbackFunctions, set: &[(&str, f64)]) -> fmi2Comp
     let c = instantiated(cb);
     let vr: Vec<u32> = set
         .iter()
-        .map(|(name, _)| {
-            variables::reals()
-                .position(|v| v.name == *name)
-                .expect("a Real variable") as u32
-        })
+        .map(|(name, _)| variables::lookup(name).expect("a variable").1)
         .collect();
     let values: Vec<f64> = set.iter().map(|(_, x)| *x).collect();
     // SAFETY: a live instance; arrays of the stated lengths.

@@ -25,11 +25,7 @@ fn initialised(cb: &fmi2CallbackFunctions, set: &[(&str, f64)]) -> fmi2Component
     let token = CString::new(instantiation_token::<TrackVehicle>()).unwrap();
     let vr: Vec<u32> = set
         .iter()
-        .map(|(name, _)| {
-            variables::reals()
-                .position(|v| v.name == *name)
-                .expect("a Real variable") as u32
-        })
+        .map(|(name, _)| variables::lookup(name).expect("a variable").1)
         .collect();
     let values: Vec<f64> = set.iter().map(|(_, x)| *x).collect();
     // SAFETY: valid strings and callbacks that outlive the instance; arrays of the stated
