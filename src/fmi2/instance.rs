@@ -316,6 +316,36 @@ impl<M: FmuModel> Instance<M> {
             .collect()
     }
 
+    /// The accessors of the Real value references `vrs` into `rows`, each of which must be of
+    /// `causality`; else "{name}: <variable> (value reference <vr>) is <its causality><why>".
+    fn resolve_causal(
+        name: &str,
+        vrs: &[u32],
+        causality: Causality,
+        why: &str,
+        rows: &mut Vec<M::Access>,
+    ) -> Result<(), Failure> {
+        for &vr in vrs {
+            match M::table().get(ScalarType::Real, vr) {
+                Some(v) if v.causality == causality => rows.push(v.access),
+                Some(v) => {
+                    return Err(Failure(format!(
+                        "{name}: {} (value reference {vr}) is {}{why}",
+                        v.name,
+                        v.causality.with_article()
+                    )))
+                }
+                None => {
+                    return Err(Failure(format!(
+                        "{name}: {}",
+                        Self::find(ScalarType::Real, vr).err().unwrap_or_default()
+                    )))
+                }
+            }
+        }
+        Ok(())
+    }
+
     /// fmi2GetReal: `out[i]` for value reference `vrs[i]`.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Outcome {
         if self.plan.vrs != vrs {
@@ -556,24 +586,7 @@ impl<M: FmuModel> Instance<M> {
         }
         let mut rows = std::mem::take(&mut self.derivative_rows);
         rows.clear();
-        for &vr in vrs {
-            match table.get(ScalarType::Real, vr) {
-                Some(v) if v.causality == Causality::Input => rows.push(v.access),
-                Some(v) => {
-                    return Err(Failure(format!(
-                        "{name}: {} (value reference {vr}) is {}, not an input",
-                        v.name,
-                        v.causality.with_article()
-                    )))
-                }
-                None => {
-                    return Err(Failure(format!(
-                        "{name}: {}",
-                        Self::find(ScalarType::Real, vr).err().unwrap_or_default()
-                    )))
-                }
-            }
-        }
+        Self::resolve_causal(name, vrs, Causality::Input, ", not an input", &mut rows)?;
         if let Some((i, x)) = values.iter().enumerate().find(|(_, x)| !x.is_finite()) {
             return Err(Failure(format!(
                 "{name}: the derivative of order {} of value reference {} is {x}; allowed is a finite number",
@@ -603,25 +616,9 @@ impl<M: FmuModel> Instance<M> {
                 .get_output_derivatives(self.state, &[], &[], &mut [])?;
             return Err(Failure(format!("{name} is not supported")));
         }
-        let table = M::table();
         let mut rows = Vec::with_capacity(vrs.len());
+        Self::resolve_causal(name, vrs, Causality::Output, ", not an output", &mut rows)?;
         for (&vr, &order) in vrs.iter().zip(orders) {
-            match table.get(ScalarType::Real, vr) {
-                Some(v) if v.causality == Causality::Output => rows.push(v.access),
-                Some(v) => {
-                    return Err(Failure(format!(
-                        "{name}: {} (value reference {vr}) is {}, not an output",
-                        v.name,
-                        v.causality.with_article()
-                    )))
-                }
-                None => {
-                    return Err(Failure(format!(
-                        "{name}: {}",
-                        Self::find(ScalarType::Real, vr).err().unwrap_or_default()
-                    )))
-                }
-            }
             if !(1..=max as i32).contains(&order) {
                 return Err(Failure(format!(
                     "{name}: order {order} for value reference {vr}; allowed is 1 to {max} (maxOutputDerivativeOrder)"
@@ -647,25 +644,13 @@ impl<M: FmuModel> Instance<M> {
                 .directional_derivative(self.state, &[], &[], &[], &mut [])?;
             return Err(Failure(format!("{name} is not supported")));
         }
-        let table = M::table();
-        let pick = |vrs: &[u32], causality: Causality| -> Result<Vec<M::Access>, Failure> {
-            vrs.iter()
-                .map(|&vr| match table.get(ScalarType::Real, vr) {
-                    Some(v) if v.causality == causality => Ok(v.access),
-                    Some(v) => Err(Failure(format!(
-                        "{name}: {} (value reference {vr}) is {}; the unknowns are outputs, the knowns inputs",
-                        v.name,
-                        v.causality.with_article()
-                    ))),
-                    None => Err(Failure(format!(
-                        "{name}: {}",
-                        Self::find(ScalarType::Real, vr).err().unwrap_or_default()
-                    ))),
-                })
-                .collect()
-        };
-        let u = pick(unknowns, Causality::Output)?;
-        let k = pick(knowns, Causality::Input)?;
+        let why = "; the unknowns are outputs, the knowns inputs";
+        let (mut u, mut k) = (
+            Vec::with_capacity(unknowns.len()),
+            Vec::with_capacity(knowns.len()),
+        );
+        Self::resolve_causal(name, unknowns, Causality::Output, why, &mut u)?;
+        Self::resolve_causal(name, knowns, Causality::Input, why, &mut k)?;
         if let Some(x) = dv_known.iter().find(|x| !x.is_finite()) {
             return Err(Failure(format!(
                 "{name}: a seed dvKnown is {x}; allowed is a finite number"

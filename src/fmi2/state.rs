@@ -43,14 +43,7 @@ const fn mask(states: &[FmiState]) -> u8 {
 }
 
 /// Every state but the start and end (where no instance exists).
-const ANY: u8 = mask(&[
-    Instantiated,
-    InitializationMode,
-    StepComplete,
-    StepFailed,
-    Terminated,
-    Error,
-]);
+const ANY: u8 = mask(&FmiState::ALL);
 /// After initialisation has begun: values can be read.
 const READABLE: u8 = mask(&[
     InitializationMode,

@@ -52,9 +52,6 @@ pub struct ForcedModel {
     beta: Vec<[C64; INPUTS]>,
     /// out[o][k] = weight_k (C v_k)_o: output o from mode k.
     out: Vec<Vec<C64>>,
-    /// The same by rows of real and imaginary parts, out_re[o * modes + k].
-    out_re: Vec<f64>,
-    out_im: Vec<f64>,
     /// Feed-through of the inputs and of their rates (OUTPUTS x INPUTS).
     pub d: [[f64; INPUTS]; OUTPUTS],
     pub d1: [[f64; INPUTS]; OUTPUTS],
@@ -308,8 +305,6 @@ impl ForcedModel {
         let beta: Vec<[C64; INPUTS]> = (0..m)
             .map(|k| std::array::from_fn(|i| C64::new(beta_re[(k, i)], beta_im[(k, i)])))
             .collect();
-        let out_re = (0..OUTPUTS * m).map(|j| out[j / m][j % m].re).collect();
-        let out_im = (0..OUTPUTS * m).map(|j| out[j / m][j % m].im).collect();
         let padded = m.div_ceil(LANES) * LANES;
         let d: [[f64; INPUTS]; OUTPUTS] =
             std::array::from_fn(|o| std::array::from_fn(|i| r.d[(o, i)]));
@@ -345,8 +340,6 @@ impl ForcedModel {
             weight,
             beta,
             out,
-            out_re,
-            out_im,
             d,
             d1,
             hot,
@@ -434,17 +427,12 @@ impl ForcedModel {
 
     /// Output `o` (a row of [`super::realization`]: a channel or the probe) of the forced part.
     pub fn output(&self, s: &ForcedState, o: usize) -> f64 {
-        let m = self.lambda.len();
-        let (cr, ci) = (
-            &self.out_re[o * m..(o + 1) * m],
-            &self.out_im[o * m..(o + 1) * m],
-        );
-        // Four independent sums: one chain of dependent additions would be latency-bound.
-        let mut part = [0.0; 4];
-        for k in 0..m {
-            part[k % 4] += cr[k] * s.zr[k] - ci[k] * s.zi[k];
-        }
-        let mut acc = (part[0] + part[1]) + (part[2] + part[3]);
+        let mut acc: f64 = (0..s.n)
+            .map(|k| {
+                let c = self.out[o][k];
+                c.re * s.zr[k] - c.im * s.zi[k]
+            })
+            .sum();
         let (d, d1) = (&self.d[o], &self.d1[o]);
         for i in 0..INPUTS {
             acc += d[i] * s.u[i] + d1[i] * s.u_dot[i];
