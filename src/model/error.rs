@@ -67,9 +67,14 @@ pub enum ModelError {
     /// An option that needs the forced response, which could not be formed.
     #[error("{option} needs the forced response, which is not available: {why}")]
     ForcedUnavailable { option: &'static str, why: String },
-    /// The fitted continuum does not meet its accuracy bound.
-    #[error("the rational fit of the beam receptance misses its accuracy bound: relative error {error:e} > {bound:e} (at {f_hz} Hz)")]
-    FitInaccurate { error: f64, bound: f64, f_hz: f64 },
+    /// The fitted continuum does not meet its accuracy bound with the largest order tried.
+    #[error("the rational fit of the beam receptance misses its accuracy bound with {pairs} pole pairs: relative error {error:e} > {bound:e} (at {f_hz:.1} Hz); the fit is hardest for a lightly damped track (track.k small against 2 sqrt(rho A s)) and for rail points far from each other (vehicle.l1 + vehicle.l2, probe.xi): a larger track.k or a probe.xi nearer the wheels makes it easier")]
+    FitInaccurate {
+        error: f64,
+        bound: f64,
+        f_hz: f64,
+        pairs: usize,
+    },
     /// The state-space model with the fitted continuum has a growing mode the exact model lacks.
     #[error("the state-space model of the forced response is unstable (eigenvalue {w}) while the exact spectrum is not")]
     UnstableRealization { w: Complex64 },

@@ -12,6 +12,7 @@
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64 as C64;
 
+use super::householder::{least_squares, triangularise};
 use crate::model::error::ModelError;
 
 /// One pole of the fit: real, or a conjugate pair given by its member with Im > 0.
@@ -79,8 +80,12 @@ pub struct FitProblem<'a> {
     pub omega: &'a [f64],
     /// values[c][j] = f_c(i omega_j).
     pub values: &'a [Vec<C64>],
-    /// Weight of sample j (the inverse of the accuracy wanted there).
-    pub weight: &'a [f64],
+    /// weight[c][j]: weight of sample j of function c in the residues' fit (the inverse of the
+    /// accuracy wanted).
+    pub weight: &'a [Vec<f64>],
+    /// The weight of sample j in the pole relocation, common to the functions (so that their
+    /// weighted basis is factored once).
+    pub relocation_weight: &'a [f64],
     /// f_c(0), imposed exactly.
     pub at_zero: &'a [f64],
     /// The poles are placed by the first `relocate_with` functions; the others only get
@@ -117,45 +122,49 @@ fn relocate(problem: &FitProblem<'_>, poles: &[Pole]) -> Result<Vec<Pole>, Model
     let n: usize = poles.iter().map(|p| p.size()).sum();
     let ns = problem.omega.len();
     let nc = problem.relocate_with.min(problem.values.len());
-    if 2 * ns <= n {
+    if 2 * ns <= 2 * n {
         return Err(fit_failed("pole relocation (fewer samples than unknowns)"));
     }
+    // [W Phi | -W F_1 Phi | W f_1 | ... ] at every sample: rows 2j (real part) and 2j+1
+    // (imaginary part).
+    let width = n + 1;
+    let mut m = DMatrix::<f64>::zeros(2 * ns, n + nc * width);
     let mut phi = Vec::with_capacity(n);
-    // Basis at every sample, weighted: rows 2j (real part) and 2j+1 (imaginary part).
-    let mut base = DMatrix::<f64>::zeros(2 * ns, n);
-    let mut phis = Vec::with_capacity(ns * n);
     for j in 0..ns {
         basis(poles, C64::new(0.0, problem.omega[j]), &mut phi);
-        let wt = problem.weight[j];
+        let wt = problem.relocation_weight[j];
         for k in 0..n {
-            base[(2 * j, k)] = wt * phi[k].re;
-            base[(2 * j + 1, k)] = wt * phi[k].im;
+            let p = wt * phi[k];
+            m[(2 * j, k)] = p.re;
+            m[(2 * j + 1, k)] = p.im;
+            for c in 0..nc {
+                let b = -problem.values[c][j] * p;
+                m[(2 * j, n + c * width + k)] = b.re;
+                m[(2 * j + 1, n + c * width + k)] = b.im;
+            }
         }
-        phis.extend_from_slice(&phi);
+        for c in 0..nc {
+            let f = wt * problem.values[c][j];
+            m[(2 * j, n + c * width + n)] = f.re;
+            m[(2 * j + 1, n + c * width + n)] = f.im;
+        }
     }
-    let qr = base.qr();
+    if !triangularise(&mut m, n) {
+        return Err(fit_failed("pole relocation (a basis function vanishes)"));
+    }
+    // Each function's equations for d, reduced to n rows.
     let keep = 2 * ns - n;
-    let mut reduced = DMatrix::<f64>::zeros(nc * keep, n);
-    let mut reduced_rhs = DVector::<f64>::zeros(nc * keep);
-    let mut block = DMatrix::<f64>::zeros(2 * ns, n + 1);
+    let mut reduced = DMatrix::<f64>::zeros(nc * n, n);
+    let mut reduced_rhs = DVector::<f64>::zeros(nc * n);
     for c in 0..nc {
-        for j in 0..ns {
-            let (wt, f) = (problem.weight[j], problem.values[c][j]);
-            for k in 0..n {
-                let b = -wt * f * phis[j * n + k];
-                block[(2 * j, k)] = b.re;
-                block[(2 * j + 1, k)] = b.im;
-            }
-            block[(2 * j, n)] = wt * f.re;
-            block[(2 * j + 1, n)] = wt * f.im;
-        }
-        qr.q_tr_mul(&mut block);
-        for r in 0..keep {
-            for k in 0..n {
-                reduced[(c * keep + r, k)] = block[(n + r, k)];
-            }
-            reduced_rhs[c * keep + r] = block[(n + r, n)];
-        }
+        let mut block = m.view((n, n + c * width), (keep, width)).into_owned();
+        triangularise(&mut block, n);
+        reduced
+            .view_mut((c * n, 0), (n, n))
+            .copy_from(&block.view((0, 0), (n, n)));
+        reduced_rhs
+            .rows_mut(c * n, n)
+            .copy_from(&block.view((0, n), (n, 1)));
     }
     let d =
         least_squares(reduced, reduced_rhs).ok_or(fit_failed("pole relocation least squares"))?;
@@ -202,33 +211,9 @@ fn relocate(problem: &FitProblem<'_>, poles: &[Pole]) -> Result<Vec<Pole>, Model
     Ok(out)
 }
 
-/// min ||a x - b|| by Householder QR with column scaling; None if a column is zero or R is
-/// singular.
-fn least_squares(mut a: DMatrix<f64>, mut b: DVector<f64>) -> Option<DVector<f64>> {
-    let n = a.ncols();
-    let norms: Vec<f64> = (0..n).map(|k| a.column(k).norm()).collect();
-    if norms.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
-        return None;
-    }
-    for k in 0..n {
-        a.column_mut(k).scale_mut(1.0 / norms[k]);
-    }
-    let qr = a.qr();
-    qr.q_tr_mul(&mut b);
-    let r = qr.r();
-    let mut x = b.rows(0, n).into_owned();
-    if !r.solve_upper_triangular_mut(&mut x) {
-        return None;
-    }
-    for k in 0..n {
-        x[k] /= norms[k];
-    }
-    Some(x)
-}
-
 /// The coefficients of every function with the poles fixed: weighted least squares with
 /// f_c(0) imposed exactly. The constraint eliminates the coefficient with the largest
-/// phi_k(0); the matrix is the same for every function, so it is factored once.
+/// phi_k(0).
 fn residues(problem: &FitProblem<'_>, poles: &[Pole]) -> Result<Vec<Vec<f64>>, ModelError> {
     let n: usize = poles.iter().map(|p| p.size()).sum();
     let ns = problem.omega.len();
@@ -239,52 +224,44 @@ fn residues(problem: &FitProblem<'_>, poles: &[Pole]) -> Result<Vec<Vec<f64>>, M
     let piv = (0..n)
         .max_by(|&a, &b| g[a].abs().total_cmp(&g[b].abs()))
         .ok_or(fit_failed("residues (no poles)"))?;
-    let mut a = DMatrix::<f64>::zeros(2 * ns, n - 1);
-    let mut rhs = DMatrix::<f64>::zeros(2 * ns, nc);
+    // Basis with the constraint folded in: phi_k - phi_piv g_k / g_piv, and phi_piv / g_piv.
+    let mut reduced_basis = Vec::with_capacity(ns * n);
     for j in 0..ns {
         basis(poles, C64::new(0.0, problem.omega[j]), &mut phi);
-        let wt = problem.weight[j];
-        // c_piv = (f0 - sum_{k != piv} g_k c_k) / g_piv
         let base = phi[piv] / g[piv];
-        for c in 0..nc {
-            let r = wt * (problem.values[c][j] - base * problem.at_zero[c]);
-            rhs[(2 * j, c)] = r.re;
-            rhs[(2 * j + 1, c)] = r.im;
-        }
-        let mut col = 0;
         for k in 0..n {
-            if k == piv {
-                continue;
-            }
-            let v = wt * (phi[k] - base * g[k]);
-            a[(2 * j, col)] = v.re;
-            a[(2 * j + 1, col)] = v.im;
-            col += 1;
+            reduced_basis.push(if k == piv { base } else { phi[k] - base * g[k] });
         }
-    }
-    let norms: Vec<f64> = (0..n - 1).map(|k| a.column(k).norm()).collect();
-    if norms.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
-        return Err(fit_failed("residues (a basis function vanishes)"));
-    }
-    for k in 0..n - 1 {
-        a.column_mut(k).scale_mut(1.0 / norms[k]);
-    }
-    let qr = a.qr();
-    qr.q_tr_mul(&mut rhs);
-    let r = qr.r();
-    let mut x = rhs.rows(0, n - 1).into_owned();
-    if !r.solve_upper_triangular_mut(&mut x) {
-        return Err(fit_failed("residue least squares (singular)"));
     }
     let mut out = vec![vec![0.0; n]; nc];
     for c in 0..nc {
+        let mut a = DMatrix::<f64>::zeros(2 * ns, n - 1);
+        let mut rhs = DVector::<f64>::zeros(2 * ns);
+        for j in 0..ns {
+            let wt = problem.weight[c][j];
+            let row = &reduced_basis[j * n..(j + 1) * n];
+            // c_piv = (f0 - sum_{k != piv} g_k c_k) / g_piv
+            let r = wt * (problem.values[c][j] - row[piv] * problem.at_zero[c]);
+            rhs[2 * j] = r.re;
+            rhs[2 * j + 1] = r.im;
+            let mut col = 0;
+            for (k, v) in row.iter().enumerate() {
+                if k == piv {
+                    continue;
+                }
+                a[(2 * j, col)] = wt * v.re;
+                a[(2 * j + 1, col)] = wt * v.im;
+                col += 1;
+            }
+        }
+        let x = least_squares(a, rhs).ok_or(fit_failed("residue least squares (singular)"))?;
         let mut col = 0;
         let mut sum = 0.0;
         for k in 0..n {
             if k == piv {
                 continue;
             }
-            out[c][k] = x[(col, c)] / norms[col];
+            out[c][k] = x[col];
             sum += g[k] * out[c][k];
             col += 1;
         }

@@ -8,22 +8,22 @@
 //! - [`realization`]: vehicle + contact + fitted beam as one linear state-space model.
 //! - [`stepper`]: its exact discretisation for inputs held or linear over a step.
 
+pub mod accuracy;
+pub mod continuum;
 mod eigen;
 pub mod exact;
 pub mod fit;
+mod householder;
 pub mod realization;
 pub mod stepper;
 
 use crate::model::error::ModelError;
 use crate::model::params::Params;
 use crate::model::response::InitialOffsets;
-use realization::{fit_beam, BeamFit, FitSettings, Realization};
+use continuum::{fit_beam, BeamFit, FitSettings};
+use realization::Realization;
 use stepper::ForcedModel;
 use stepper::ForcedState;
-
-/// Largest relative error of the beam fit accepted (weighted by abs B(0, i omega), over the
-/// fitted band): the frequency responses then meet their 1 % bound with a wide margin.
-pub const FIT_BOUND: f64 = 2e-3;
 
 /// The forced-response model for a parameter set: the fitted continuum, the state-space
 /// realization and its modal form.
@@ -43,22 +43,49 @@ impl ForcedResponse {
         probe_xi: f64,
         accept_growing: bool,
     ) -> Result<ForcedResponse, ModelError> {
-        let fit = fit_beam(p, probe_xi, &FitSettings::default())?;
-        if fit.max_error.is_nan() || fit.max_error > FIT_BOUND {
-            return Err(ModelError::FitInaccurate {
-                error: fit.max_error,
-                bound: FIT_BOUND,
-                f_hz: fit.worst_f,
-            });
+        Self::with_settings(p, probe_xi, accept_growing, &FitSettings::default())
+    }
+
+    /// [`ForcedResponse::new`] with the fit's settings given.
+    pub fn with_settings(
+        p: &Params,
+        probe_xi: f64,
+        accept_growing: bool,
+        settings: &FitSettings,
+    ) -> Result<ForcedResponse, ModelError> {
+        // A fit that meets its bound on the axis can still, beyond the fitted band, make the
+        // coupled model grow (or its modes dependent): then the fit is redone with more poles.
+        let mut set = *settings;
+        loop {
+            let fit = fit_beam(p, probe_xi, &set)?;
+            if fit.max_error.is_nan() || fit.max_error > set.bound {
+                return Err(ModelError::FitInaccurate {
+                    error: fit.max_error,
+                    bound: set.bound,
+                    f_hz: fit.worst_f,
+                    pairs: fit.fit.order() / 2,
+                });
+            }
+            let realization = Realization::new(p, &fit.fit);
+            let next = fit.fit.order() / 2 + set.pairs_step.max(1);
+            match ForcedModel::new(&realization, accept_growing) {
+                Ok(model) => {
+                    return Ok(ForcedResponse {
+                        fit,
+                        realization,
+                        model,
+                        lengths: p.oriented_lengths(),
+                    })
+                }
+                Err(ModelError::UnstableRealization { .. } | ModelError::FitFailed { .. })
+                    if next <= set.max_pairs =>
+                {
+                    set.pairs = next;
+                    set.first_attempt = false;
+                }
+                Err(e) => return Err(e),
+            }
         }
-        let realization = Realization::new(p, &fit.fit);
-        let model = ForcedModel::new(&realization, accept_growing)?;
-        Ok(ForcedResponse {
-            fit,
-            realization,
-            model,
-            lengths: p.oriented_lengths(),
-        })
     }
 
     /// The physical release (`initial.rail_static`): the vehicle at `initial` offsets from

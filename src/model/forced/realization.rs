@@ -27,10 +27,8 @@
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64 as C64;
 
-use super::fit::{vector_fit, FitProblem, Pole, RationalFit};
+use super::fit::{Pole, RationalFit};
 use super::{Input, INPUTS};
-use crate::model::beam::MovingBeam;
-use crate::model::error::ModelError;
 use crate::model::params::Params;
 use crate::model::response::{Channel, CHANNELS};
 
@@ -38,107 +36,6 @@ use crate::model::response::{Channel, CHANNELS};
 pub const OUTPUTS: usize = CHANNELS + 1;
 /// Row of the probe's rail deflection.
 pub const PROBE: usize = CHANNELS;
-
-/// Fitted functions: B(0), B(L_1 - L_2), B(L_2 - L_1), B(xi_p - L_1), B(xi_p - L_2).
-const FUNCTIONS: usize = 5;
-
-/// Settings of the continuum fit.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FitSettings {
-    /// Number of conjugate pole pairs.
-    pub pairs: usize,
-    /// Upper end of the fitted band [Hz].
-    pub f_max: f64,
-    /// Number of log-spaced samples (plus s = 0).
-    pub samples: usize,
-    /// Pole relocations.
-    pub iterations: usize,
-}
-
-impl Default for FitSettings {
-    fn default() -> Self {
-        FitSettings {
-            pairs: 12,
-            f_max: 600.0,
-            samples: 60,
-            iterations: 3,
-        }
-    }
-}
-
-/// The beam receptances under the wheels and at the probe, fitted.
-#[derive(Debug, Clone, PartialEq)]
-pub struct BeamFit {
-    pub fit: RationalFit,
-    /// Largest weighted error over the samples, relative to abs(B(0, i omega)).
-    pub max_error: f64,
-    /// Frequency of that error [Hz].
-    pub worst_f: f64,
-}
-
-/// Fits B at the wheel separations and at the probe (moving-frame position `probe_xi`).
-pub fn fit_beam(p: &Params, probe_xi: f64, set: &FitSettings) -> Result<BeamFit, ModelError> {
-    let beam = MovingBeam::new(p);
-    let l = p.oriented_lengths();
-    let etas = [
-        0.0,
-        l[0] - l[1],
-        l[1] - l[0],
-        probe_xi - l[0],
-        probe_xi - l[1],
-    ];
-    let two_pi = 2.0 * std::f64::consts::PI;
-    let (f_lo, f_hi) = (0.02_f64, set.f_max);
-    let mut omega = vec![0.0];
-    for j in 0..set.samples {
-        let t = j as f64 / (set.samples - 1) as f64;
-        omega.push(two_pi * f_lo * (f_hi / f_lo).powf(t));
-    }
-    let mut values: Vec<Vec<C64>> = (0..FUNCTIONS)
-        .map(|_| Vec::with_capacity(omega.len()))
-        .collect();
-    let mut weight = Vec::with_capacity(omega.len());
-    for &om in &omega {
-        let f = beam.factor(C64::new(0.0, om))?;
-        for (c, eta) in etas.iter().enumerate() {
-            values[c].push(f.green_value(*eta));
-        }
-        weight.push(1.0 / values[0].last().map_or(1.0, |b| b.norm()));
-    }
-    let at_zero: Vec<f64> = values.iter().map(|v| v[0].re).collect();
-    // Start poles: pairs spread over the band, moderately damped, left of the cut.
-    let cut = -p.track.k / (2.0 * p.rho_a());
-    let start: Vec<Pole> = (0..set.pairs)
-        .map(|k| {
-            let t = (k as f64 + 0.5) / set.pairs as f64;
-            let im = two_pi * 1.0 * (f_hi / 1.0).powf(t);
-            Pole::Pair(C64::new(cut.min(0.0) - 0.1 * im, im))
-        })
-        .collect();
-    let problem = FitProblem {
-        omega: &omega,
-        values: &values,
-        weight: &weight,
-        at_zero: &at_zero,
-        relocate_with: 3,
-    };
-    let fit = vector_fit(&problem, &start, set.iterations)?;
-    let (mut max_error, mut worst_f) = (0.0, 0.0);
-    for (j, &om) in omega.iter().enumerate() {
-        for (c, v) in values.iter().enumerate() {
-            let e = (fit.eval(c, C64::new(0.0, om)) - v[j]).norm() * weight[j];
-            if e > max_error {
-                max_error = e;
-                worst_f = om / two_pi;
-            }
-        }
-    }
-    Ok(BeamFit {
-        fit,
-        max_error,
-        worst_f,
-    })
-}
 
 /// x' = A x + B_0 u + B_1 u', y = C x + D_0 u + D_1 u' in the transformed form of the module
 /// doc: x~' = A x~ + B x~, y = C x~ + D u + D_1 u', x = x~ + B_1 u.

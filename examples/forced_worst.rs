@@ -1,0 +1,105 @@
+//! The forced model over random parameter sets in the documented ranges (those of
+//! tests/forced_property.rs, drawn here by a seeded xorshift): for each, the start-up time of
+//! the forced model (fit, realization, modal form; the minimum of three), the fit's order and
+//! samples, and the worst frequency-response error against the exact model over 0.1-500 Hz;
+//! the slowest and the least accurate sets are listed at the end (docs/performance.md).
+//!
+//! `cargo run --release --example forced_worst -- [SETS]` (default 300).
+
+use std::time::Instant;
+
+use trackvehicle::model::forced::accuracy::{log_grid, worst_error};
+use trackvehicle::model::forced::ForcedResponse;
+use trackvehicle::model::Params;
+
+struct Rng(u64);
+
+impl Rng {
+    fn uniform(&mut self) -> f64 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 11) as f64 / (1u64 << 53) as f64
+    }
+
+    /// Log-uniform between lo and hi.
+    fn factor(&mut self, lo: f64, hi: f64) -> f64 {
+        lo * (hi / lo).powf(self.uniform())
+    }
+}
+
+fn random(rng: &mut Rng) -> Params {
+    let d = Params::default();
+    let mut p = d;
+    let (t, v) = (&mut p.track, &mut p.vehicle);
+    for (x, lo, hi) in [
+        (&mut t.rho, 0.5, 2.0),
+        (&mut t.area, 0.5, 2.0),
+        (&mut t.inertia, 0.5, 2.0),
+        (&mut t.young, 0.3, 3.0),
+        (&mut t.s, 0.3, 3.0),
+        (&mut t.k, 0.3, 3.0),
+        (&mut v.l1, 0.5, 2.0),
+        (&mut v.l2, 0.5, 2.0),
+        (&mut v.m1, 0.5, 2.0),
+        (&mut v.m2, 0.5, 2.0),
+        (&mut v.m, 0.5, 2.0),
+        (&mut v.theta, 0.5, 2.0),
+        (&mut v.s1, 0.3, 3.0),
+        (&mut v.s2, 0.3, 3.0),
+        (&mut v.k1, 0.3, 3.0),
+        (&mut v.k2, 0.3, 3.0),
+    ] {
+        *x *= rng.factor(lo, hi);
+    }
+    p.contact.s_h = rng.factor(5e8, 5e9);
+    p.contact.k_h = rng.factor(1e2, 1e5);
+    p.v = 0.9 * rng.uniform() * p.critical_velocity();
+    p
+}
+
+fn main() {
+    let sets: usize = std::env::args()
+        .nth(1)
+        .and_then(|a| a.parse().ok())
+        .unwrap_or(300);
+    let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
+    let freqs = log_grid(0.1, 500.0, 200);
+    let mut rows = Vec::new();
+    for k in 0..sets {
+        let p = random(&mut rng);
+        let mut best = f64::INFINITY;
+        let mut made = None;
+        for _ in 0..3 {
+            let t = Instant::now();
+            let r = ForcedResponse::new(&p, 0.0, false);
+            best = best.min(t.elapsed().as_secs_f64() * 1e3);
+            made = Some(r);
+        }
+        match made.expect("three tries") {
+            Ok(f) => {
+                let w = worst_error(&p, 0.0, &f.model, &freqs).expect("exact model");
+                let damping = p.track.k / (2.0 * (p.rho_a() * p.track.s).sqrt());
+                println!(
+                    "{k:3}: {best:7.2} ms, {:2} pairs, {:3} samples, {} attempts, foundation damping ratio {damping:.3}, v/v_cr {:.2}, worst {w}",
+                    f.fit.fit.order() / 2,
+                    f.fit.samples,
+                    f.fit.attempts,
+                    p.v / p.critical_velocity(),
+                );
+                rows.push((best, w.ratio, k));
+            }
+            Err(e) => println!("{k:3}: FAILED: {e}\n     {p:?}"),
+        }
+    }
+    rows.sort_by(|a, b| b.0.total_cmp(&a.0));
+    let times: Vec<f64> = rows.iter().map(|r| r.0).collect();
+    let median = times.get(times.len() / 2).copied().unwrap_or(f64::NAN);
+    println!(
+        "{} of {sets} formed; start-up median {median:.2} ms; slowest {:?}",
+        rows.len(),
+        &rows[..rows.len().min(5)]
+    );
+    rows.sort_by(|a, b| b.1.total_cmp(&a.1));
+    println!("least accurate {:?}", &rows[..rows.len().min(5)]);
+}

@@ -1,0 +1,303 @@
+//! The beam's continuum as a rational function: the receptances the vehicle needs (under and
+//! between the wheels, and at the probe) sampled on the imaginary axis and fitted by vector
+//! fitting ([`super::fit`]) with common poles, the order raised until the fit meets its bound
+//! on a grid that resolves what the functions do.
+//!
+//! **Why the fit needs care.** B(eta, w) is analytic except on the cut (NOTES.md), the line
+//! Re w = -k / (2 rho A) beyond the gap's edge G; on the imaginary axis it varies on the scale
+//! of the distance to that edge (a branch point) and, for eta != 0, oscillates like
+//! e^{i kappa(omega) eta} with the rail's wave number kappa (a wave between the wheels). A light
+//! foundation damping puts the cut close to the axis, a long wheelbase or a far probe makes the
+//! oscillation fast: both need more samples and more poles. Sixty log-spaced samples and twelve
+//! pole pairs (the first attempt, enough for the defaults) miss such functions between the
+//! samples. So the fit is validated on a grid spaced by what the functions do (a fraction of the
+//! frequency, of the distance to the branch point and of the wave's period in omega at the
+//! largest eta) and on the midpoints of that grid, each function against its own size; where
+//! that fails, the fit is redone on that grid with more poles until the bound holds.
+
+use num_complex::Complex64 as C64;
+
+use super::fit::{vector_fit, FitProblem, Pole, RationalFit};
+use crate::model::beam::MovingBeam;
+use crate::model::error::ModelError;
+use crate::model::params::Params;
+
+/// Fitted functions: B(0), B(L_1 - L_2), B(L_2 - L_1), B(xi_p - L_1), B(xi_p - L_2).
+pub const FUNCTIONS: usize = 5;
+
+/// Below this fraction of its largest value over the band a function is held to an absolute
+/// accuracy (bound x FLOOR x its largest value) instead of a relative one: the transfers
+/// through it are measured against 0.1 % of their own largest value there.
+const FLOOR: f64 = 1e-3;
+
+/// Settings of the continuum fit.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FitSettings {
+    /// Pole pairs of the first attempt.
+    pub pairs: usize,
+    /// Whether the first attempt is on log-spaced samples (cheap, enough for the defaults);
+    /// otherwise every attempt is on the validation grid.
+    pub first_attempt: bool,
+    /// Log-spaced samples of the first attempt (plus s = 0).
+    pub samples: usize,
+    /// Upper end of the first attempt's band [Hz].
+    pub f_first: f64,
+    /// Relocations of the first attempt.
+    pub first_iterations: usize,
+    /// Pairs added per further attempt (on the validation grid).
+    pub pairs_step: usize,
+    /// Largest number of pairs tried.
+    pub max_pairs: usize,
+    /// Relocations of a further attempt.
+    pub iterations: usize,
+    /// Upper end of the validation grid and of the further attempts' band [Hz].
+    pub f_max: f64,
+    /// Where the accuracy is checked up to [Hz].
+    pub f_check: f64,
+    /// Largest step of the validation grid as a fraction of the frequency:
+    /// 10^(1/per_decade) - 1.
+    pub per_decade: usize,
+    /// Largest error accepted, relative to each function's value (see [`FLOOR`]).
+    pub bound: f64,
+}
+
+impl Default for FitSettings {
+    fn default() -> Self {
+        FitSettings {
+            pairs: 12,
+            first_attempt: true,
+            samples: 80,
+            f_first: 800.0,
+            first_iterations: 3,
+            pairs_step: 4,
+            max_pairs: 36,
+            iterations: 4,
+            f_max: 800.0,
+            f_check: 600.0,
+            per_decade: 12,
+            bound: 2e-3,
+        }
+    }
+}
+
+/// The beam receptances under the wheels and at the probe, fitted.
+#[derive(Debug, Clone, PartialEq)]
+pub struct BeamFit {
+    pub fit: RationalFit,
+    /// Largest weighted error over the validation grid and its midpoints.
+    pub max_error: f64,
+    /// Frequency of that error [Hz].
+    pub worst_f: f64,
+    /// Number of samples fitted (s = 0 included).
+    pub samples: usize,
+    /// Attempts made (1: the first, log-spaced one sufficed).
+    pub attempts: usize,
+}
+
+/// The functions B(eta_c, i omega) at frequencies omega.
+struct Sampled {
+    omega: Vec<f64>,
+    values: Vec<Vec<C64>>,
+}
+
+impl Sampled {
+    fn new(
+        beam: &MovingBeam,
+        etas: &[f64; FUNCTIONS],
+        omega: Vec<f64>,
+    ) -> Result<Sampled, ModelError> {
+        let mut values: Vec<Vec<C64>> = (0..FUNCTIONS)
+            .map(|_| Vec::with_capacity(omega.len()))
+            .collect();
+        for &om in &omega {
+            let f = beam.factor(C64::new(0.0, om))?;
+            for (c, eta) in etas.iter().enumerate() {
+                values[c].push(f.green_value(*eta));
+            }
+        }
+        Ok(Sampled { omega, values })
+    }
+
+    /// weight[c][j] = 1 / max(abs f_c(i omega_j), FLOOR scale_c).
+    fn weights(&self, scale: &[f64]) -> Vec<Vec<f64>> {
+        self.values
+            .iter()
+            .zip(scale)
+            .map(|(v, m)| v.iter().map(|x| 1.0 / x.norm().max(FLOOR * m)).collect())
+            .collect()
+    }
+
+    /// Largest weighted error of `fit` and its frequency [rad/s], over omega <= `up_to`.
+    fn error(&self, fit: &RationalFit, weight: &[Vec<f64>], up_to: f64) -> (f64, f64) {
+        let mut worst = (0.0, 0.0);
+        for (j, &om) in self
+            .omega
+            .iter()
+            .enumerate()
+            .filter(|(_, om)| **om <= up_to)
+        {
+            for (c, v) in self.values.iter().enumerate() {
+                let e = (fit.eval(c, C64::new(0.0, om)) - v[j]).norm() * weight[c][j];
+                // (NaN is the worst of all.)
+                if e.is_nan() || e > worst.0 {
+                    worst = (e, om);
+                }
+            }
+        }
+        worst
+    }
+}
+
+/// The validation grid: s = 0, then from `lo` to `hi` [rad/s], each step the smallest of a
+/// fraction `ratio` of the frequency, the distance to the cut's branch point, and the
+/// frequency change that turns the phase kappa eta_max of the fastest wave by 1 rad
+/// (d kappa / d omega <= kappa / (2 omega) for the bending wave, kappa the largest
+/// abs(Im lambda) of the roots at omega).
+pub fn validation_grid(
+    beam: &MovingBeam,
+    eta_max: f64,
+    lo: f64,
+    hi: f64,
+    ratio: f64,
+) -> Result<Vec<f64>, ModelError> {
+    let cut = beam.cut();
+    let d = (-cut.re_max).max(1e-9 * hi);
+    let edge = cut.gap.unwrap_or(0.0);
+    let mut out = vec![0.0, lo];
+    let mut w = lo;
+    while w < hi {
+        let f = beam.factor(C64::new(0.0, w))?;
+        let kappa = f.roots().iter().map(|r| r.im.abs()).fold(0.0, f64::max);
+        let dist = (d * d + (w - edge) * (w - edge)).sqrt();
+        let mut step = (ratio * w).min(dist);
+        if kappa * eta_max > 0.0 {
+            step = step.min(w / (kappa * eta_max));
+        }
+        // (The steps are bounded below by 1e-3 of the frequency: at most a few thousand.)
+        w += step.max(1e-3 * w);
+        out.push(w.min(hi));
+    }
+    Ok(out)
+}
+
+/// Start poles: pairs spread over the band (log-spaced from 1 Hz to `f_hi`), damped by a
+/// tenth of their frequency, left of the cut.
+fn start_poles(pairs: usize, f_hi: f64, cut: f64) -> Vec<Pole> {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    (0..pairs)
+        .map(|k| {
+            let t = (k as f64 + 0.5) / pairs as f64;
+            let im = two_pi * f_hi.powf(t);
+            Pole::Pair(C64::new(cut.min(0.0) - 0.1 * im, im))
+        })
+        .collect()
+}
+
+/// Fits B at the wheel separations and at the probe (moving-frame position `probe_xi`). The
+/// result is the first attempt that meets `set.bound` on the validation grid, or the best one.
+pub fn fit_beam(p: &Params, probe_xi: f64, set: &FitSettings) -> Result<BeamFit, ModelError> {
+    let beam = MovingBeam::new(p);
+    let l = p.oriented_lengths();
+    let etas = [
+        0.0,
+        l[0] - l[1],
+        l[1] - l[0],
+        probe_xi - l[0],
+        probe_xi - l[1],
+    ];
+    let eta_max = etas.iter().map(|e| e.abs()).fold(0.0, f64::max);
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let lo = two_pi * 0.02;
+    let ratio = 10f64.powf(1.0 / set.per_decade as f64) - 1.0;
+    let grid = validation_grid(&beam, eta_max, lo, two_pi * set.f_max, ratio)?;
+    let mid: Vec<f64> = grid.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
+    let dense = Sampled::new(&beam, &etas, grid)?;
+    let between = Sampled::new(&beam, &etas, mid)?;
+    let scale: Vec<f64> = dense
+        .values
+        .iter()
+        .map(|v| v.iter().map(|x| x.norm()).fold(0.0, f64::max))
+        .collect();
+    let (dense_w, between_w) = (dense.weights(&scale), between.weights(&scale));
+    let check = |fit: &RationalFit, up_to: f64| {
+        let a = dense.error(fit, &dense_w, up_to);
+        let b = between.error(fit, &between_w, up_to);
+        if b.0.is_nan() || b.0 > a.0 {
+            b
+        } else {
+            a
+        }
+    };
+    let cut = -p.track.k / (2.0 * p.rho_a());
+    let mut best: Option<BeamFit> = None;
+    let mut keep = |fit: RationalFit, (err, om): (f64, f64), samples, attempts| {
+        let better = best
+            .as_ref()
+            .is_none_or(|b| b.max_error.is_nan() || b.max_error > err);
+        if better {
+            best = Some(BeamFit {
+                fit,
+                max_error: err,
+                worst_f: om / two_pi,
+                samples,
+                attempts,
+            });
+        }
+        err <= set.bound
+    };
+    // B(eta, 0), imposed exactly (both grids start at s = 0).
+    let at_zero: Vec<f64> = dense.values.iter().map(|v| v[0].re).collect();
+    let mut done = false;
+    if set.first_attempt {
+        // The first attempt: log-spaced samples, poles placed relative to B(0).
+        let mut omega = vec![0.0];
+        omega.extend(
+            (0..set.samples).map(|j| {
+                lo * (two_pi * set.f_first / lo).powf(j as f64 / (set.samples - 1) as f64)
+            }),
+        );
+        let first = Sampled::new(&beam, &etas, omega)?;
+        let first_w = first.weights(&scale);
+        let relocation_w: Vec<f64> = first.values[0].iter().map(|b| 1.0 / b.norm()).collect();
+        let problem = FitProblem {
+            omega: &first.omega,
+            values: &first.values,
+            weight: &first_w,
+            relocation_weight: &relocation_w,
+            at_zero: &at_zero,
+            relocate_with: 3,
+        };
+        let start = start_poles(set.pairs, set.f_first, cut);
+        if let Ok(fit) = vector_fit(&problem, &start, set.first_iterations) {
+            let err = check(&fit, two_pi * set.f_check);
+            done = keep(fit, err, first.omega.len(), 1);
+        }
+    }
+    // Further attempts on the validation grid, with more poles each time.
+    let relocation_w: Vec<f64> = dense.values[0].iter().map(|b| 1.0 / b.norm()).collect();
+    let problem = FitProblem {
+        omega: &dense.omega,
+        values: &dense.values,
+        weight: &dense_w,
+        relocation_weight: &relocation_w,
+        at_zero: &at_zero,
+        relocate_with: 3,
+    };
+    let mut pairs = set.pairs;
+    let mut attempts = 1;
+    while !done && pairs <= set.max_pairs {
+        attempts += 1;
+        if let Ok(fit) = vector_fit(
+            &problem,
+            &start_poles(pairs, set.f_max, cut),
+            set.iterations,
+        ) {
+            let err = check(&fit, two_pi * set.f_check);
+            done = keep(fit, err, dense.omega.len(), attempts);
+        }
+        pairs += set.pairs_step.max(1);
+    }
+    best.ok_or(ModelError::FitFailed {
+        what: "every order tried",
+    })
+}

@@ -1,0 +1,109 @@
+//! The forced response is available and right for every parameter set in the documented
+//! ranges (docs/forced.md): a property test over random sets, each checked against the exact
+//! transfer functions (accuracy.rs: the beam's Green's function itself, no fit), and the
+//! softer track that failed before the fit became adaptive.
+
+use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
+use trackvehicle::model::forced::accuracy::{log_grid, worst_error};
+use trackvehicle::model::forced::ForcedResponse;
+use trackvehicle::model::Params;
+
+/// The documented ranges, each as a factor of the default (log-uniform): stiffness and damping
+/// parameters 0.3 to 3 times (E, s, k, s1, s2, k1, k2), masses and lengths 0.5 to 2 times (rho,
+/// A, I, l1, l2, m1, m2, m, Theta), s_H 5e8 to 5e9 N/m, k_H 1e2 to 1e5 N s/m, v up to 0.9 v_cr.
+#[allow(clippy::field_reassign_with_default)]
+fn params() -> impl Strategy<Value = Params> {
+    let f = |lo: f64, hi: f64| (lo.ln()..hi.ln()).prop_map(f64::exp);
+    (
+        (
+            f(0.5, 2.0),
+            f(0.5, 2.0),
+            f(0.5, 2.0),
+            f(0.3, 3.0),
+            f(0.3, 3.0),
+            f(0.3, 3.0),
+        ),
+        (
+            f(0.5, 2.0),
+            f(0.5, 2.0),
+            f(0.5, 2.0),
+            f(0.5, 2.0),
+            f(0.5, 2.0),
+            f(0.5, 2.0),
+        ),
+        (f(0.3, 3.0), f(0.3, 3.0), f(0.3, 3.0), f(0.3, 3.0)),
+        (f(5e8, 5e9), f(1e2, 1e5), 0.0f64..0.9),
+    )
+        .prop_map(|(t, m, s, c)| {
+            let d = Params::default();
+            let mut p = d;
+            p.track.rho = d.track.rho * t.0;
+            p.track.area = d.track.area * t.1;
+            p.track.inertia = d.track.inertia * t.2;
+            p.track.young = d.track.young * t.3;
+            p.track.s = d.track.s * t.4;
+            p.track.k = d.track.k * t.5;
+            let v = &mut p.vehicle;
+            v.l1 = d.vehicle.l1 * m.0;
+            v.l2 = d.vehicle.l2 * m.1;
+            v.m1 = d.vehicle.m1 * m.2;
+            v.m2 = d.vehicle.m2 * m.3;
+            v.m = d.vehicle.m * m.4;
+            v.theta = d.vehicle.theta * m.5;
+            v.s1 = d.vehicle.s1 * s.0;
+            v.s2 = d.vehicle.s2 * s.1;
+            v.k1 = d.vehicle.k1 * s.2;
+            v.k2 = d.vehicle.k2 * s.3;
+            p.contact.s_h = c.0;
+            p.contact.k_h = c.1;
+            p.v = c.2 * p.critical_velocity();
+            p
+        })
+}
+
+/// Worst error / allowance over 0.1-500 Hz (every input to every acceleration, contact and
+/// suspension force, rail deflection under the wheels and at the probe).
+fn worst(p: &Params) -> Result<f64, String> {
+    let forced = ForcedResponse::new(p, 0.0, false).map_err(|e| e.to_string())?;
+    let w = worst_error(p, 0.0, &forced.model, &log_grid(0.1, 500.0, 200))
+        .map_err(|e| e.to_string())?;
+    println!(
+        "{} poles, {} samples, {} attempts: {w}",
+        forced.fit.fit.order(),
+        forced.fit.samples,
+        forced.fit.attempts
+    );
+    if w.ratio < 1.0 {
+        Ok(w.ratio)
+    } else {
+        Err(w.to_string())
+    }
+}
+
+proptest! {
+    #![proptest_config(ProptestConfig {
+        cases: 300,
+        rng_seed: RngSeed::Fixed(20261217),
+        failure_persistence: None,
+        .. ProptestConfig::default()
+    })]
+
+    #[test]
+    fn forced_response_is_available_and_within_its_bar_over_the_documented_ranges(p in params()) {
+        worst(&p).map_err(|e| TestCaseError::fail(format!("{e}\n{p:?}")))?;
+    }
+}
+
+/// The reproducer of the issue that made the fit adaptive: a softer track (s = 2e7 N/m^2,
+/// k = 1e4 N s/m^2, foundation damping ratio 0.1) at 40 m/s. The fixed 12-pair fit missed its
+/// bound there (3.8e-3 > 2e-3 at 423 Hz) and the inputs were unavailable.
+#[test]
+fn softer_track_at_40_m_per_s_has_its_forced_response() {
+    let mut p = Params::default();
+    p.track.s = 2e7;
+    p.track.k = 1e4;
+    p.v = 40.0;
+    let ratio = worst(&p).expect("forced response within its bar");
+    assert!(ratio < 1.0);
+}
