@@ -101,6 +101,26 @@ fn forced(c: &mut Criterion) {
     g.bench_function("start-up (fit + realization + modal form)", |b| {
         b.iter(|| ForcedResponse::new(black_box(&p), 0.0, false).unwrap())
     });
+    // The softer track (first attempt suffices) and a lightly damped long vehicle that
+    // needs the validation grid and more pole pairs (the slow kind in docs/performance.md).
+    let mut soft = p;
+    soft.track.s = 2e7;
+    soft.track.k = 1e4;
+    soft.v = 40.0;
+    let mut hard = p;
+    hard.track.k = 0.45 * p.track.k;
+    hard.track.area = 2.0 * p.track.area;
+    hard.track.s = 3.0 * p.track.s;
+    hard.vehicle.l1 = 9.0;
+    hard.vehicle.l2 = 9.0;
+    for (name, q) in [
+        ("softer track", soft),
+        ("light damping, 18 m wheelbase", hard),
+    ] {
+        g.bench_function(format!("start-up, {name}"), |b| {
+            b.iter(|| ForcedResponse::new(black_box(&q), 0.0, false).unwrap())
+        });
+    }
     let forced = ForcedResponse::new(&p, 0.0, false).unwrap();
     let mut s = forced.model.quiet();
     s.u = [1e-4, 2e-4, 10.0, 20.0, 30.0, 40.0];
