@@ -117,11 +117,12 @@ fn release_with_the_rail_in_its_static_bowl_matches_the_finite_element_solver() 
     let fe = simulate(&p, &fe_cfg, FeStart::StaticRail { initial }, &SmoothRail).unwrap();
     let forced = ForcedResponse::new(&p, 0.0, false).unwrap();
     let start = forced.release_from_static_bowl(&initial, [0.0; INPUTS]);
-    // The start holds the offsets (z_i = z_0 - L_i psi at the carbody points).
+    // The start holds the offsets (z_i = z_0 - L_i psi at the carbody points), to the round-off
+    // of the projection onto the modes and back (1.9e-15 m of 10 mm with the defaults' fit).
     let z1 = forced.model.output(&start, Channel::CarbodyZ1.index());
     let z2 = forced.model.output(&start, Channel::CarbodyZ2.index());
     assert!(
-        (z1 - initial.z1).abs() < 1e-15 && (z2 - initial.z2).abs() < 1e-15,
+        (z1 - initial.z1).abs() < 1e-14 && (z2 - initial.z2).abs() < 1e-14,
         "{z1} {z2}"
     );
     let channels = [Channel::Contact1F, Channel::Contact2F];
