@@ -9,6 +9,7 @@
 use std::time::Instant;
 
 use trackvehicle::model::forced::accuracy::{log_grid, worst_error};
+use trackvehicle::model::forced::continuum::{fit_beam, FitSettings};
 use trackvehicle::model::forced::ForcedResponse;
 use trackvehicle::model::Params;
 
@@ -68,6 +69,9 @@ fn main() {
     let mut rows = Vec::new();
     for k in 0..sets {
         let p = random(&mut rng);
+        if std::env::var("ONLY").is_ok_and(|o| o != k.to_string()) {
+            continue;
+        }
         let mut best = f64::INFINITY;
         let mut made = None;
         for _ in 0..3 {
@@ -78,15 +82,49 @@ fn main() {
         }
         match made.expect("three tries") {
             Ok(f) => {
+                let t = Instant::now();
+                let refit = fit_beam(&p, 0.0, &FitSettings::default());
+                let fit_ms = t.elapsed().as_secs_f64() * 1e3;
+                drop(refit);
                 let w = worst_error(&p, 0.0, &f.model, &freqs).expect("exact model");
                 let damping = p.track.k / (2.0 * (p.rho_a() * p.track.s).sqrt());
                 println!(
-                    "{k:3}: {best:7.2} ms, {:2} pairs, {:3} samples, {} attempts, foundation damping ratio {damping:.3}, v/v_cr {:.2}, worst {w}",
+                    "{k:3}: {best:7.2} ms (fit {fit_ms:.2} ms), {:2} pairs, {:3} samples, {} attempts, foundation damping ratio {damping:.3}, v/v_cr {:.2}, worst {w}",
                     f.fit.fit.order() / 2,
                     f.fit.samples,
                     f.fit.attempts,
                     p.v / p.critical_velocity(),
                 );
+                if w.ratio >= 1.0 {
+                    let sw = num_complex::Complex64::new(0.0, 2.0 * std::f64::consts::PI * w.f_hz);
+                    let o = trackvehicle::model::Channel::ALL
+                        .iter()
+                        .find(|c| c.name() == w.output)
+                        .map_or(trackvehicle::model::forced::realization::PROBE, |c| c.index());
+                    let i = w.input.index();
+                    let ex = trackvehicle::model::forced::exact::ExactModel::new(&p, 0.0)
+                        .transfer(sw)
+                        .expect("exact")[i];
+                    let ex = if o == trackvehicle::model::forced::realization::PROBE {
+                        ex.probe
+                    } else {
+                        ex.channels[o]
+                    };
+                    println!(
+                        "     exact {ex:.6e}, state space {:.6e}, modal {:.6e}, fit error {:.2e} at {:.1} Hz",
+                        f.realization.transfer(sw)[(o, i)],
+                        f.model.transfer(sw, o, i),
+                        f.fit.max_error,
+                        f.fit.worst_f
+                    );
+                    let l = &f.model.lambda;
+                    let mut gaps: Vec<(f64, usize)> = (0..l.len())
+                        .flat_map(|a| (0..a).map(move |b| (a, b)))
+                        .map(|(a, b)| ((l[a] - l[b]).norm() / l[a].norm().max(1.0), a))
+                        .collect();
+                    gaps.sort_by(|x, y| x.0.total_cmp(&y.0));
+                    println!("     smallest relative gaps {:?}", &gaps[..4.min(gaps.len())]);
+                }
                 rows.push((best, w.ratio, k));
             }
             Err(e) => println!("{k:3}: FAILED: {e}\n     {p:?}"),

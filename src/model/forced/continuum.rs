@@ -30,6 +30,9 @@ pub const FUNCTIONS: usize = 5;
 /// through it are measured against 0.1 % of their own largest value there.
 const FLOOR: f64 = 1e-3;
 
+/// Samples per pole pair in an attempt's pole relocation (the grid thinned to about this).
+const RELOCATION_SAMPLES_PER_PAIR: usize = 6;
+
 /// Settings of the continuum fit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FitSettings {
@@ -266,6 +269,7 @@ pub fn fit_beam(p: &Params, probe_xi: f64, set: &FitSettings) -> Result<BeamFit,
             relocation_weight: &relocation_w,
             at_zero: &at_zero,
             relocate_with: 3,
+            relocation_stride: 1,
         };
         let start = start_poles(set.pairs, set.f_first, cut);
         if let Ok(fit) = vector_fit(&problem, &start, set.first_iterations) {
@@ -275,18 +279,19 @@ pub fn fit_beam(p: &Params, probe_xi: f64, set: &FitSettings) -> Result<BeamFit,
     }
     // Further attempts on the validation grid, with more poles each time.
     let relocation_w: Vec<f64> = dense.values[0].iter().map(|b| 1.0 / b.norm()).collect();
-    let problem = FitProblem {
-        omega: &dense.omega,
-        values: &dense.values,
-        weight: &dense_w,
-        relocation_weight: &relocation_w,
-        at_zero: &at_zero,
-        relocate_with: 3,
-    };
     let mut pairs = set.pairs;
     let mut attempts = 1;
     while !done && pairs <= set.max_pairs {
         attempts += 1;
+        let problem = FitProblem {
+            omega: &dense.omega,
+            values: &dense.values,
+            weight: &dense_w,
+            relocation_weight: &relocation_w,
+            at_zero: &at_zero,
+            relocate_with: 3,
+            relocation_stride: dense.omega.len() / (RELOCATION_SAMPLES_PER_PAIR * pairs),
+        };
         if let Ok(fit) = vector_fit(
             &problem,
             &start_poles(pairs, set.f_max, cut),

@@ -88,6 +88,10 @@ pub struct FitProblem<'a> {
     pub relocation_weight: &'a [f64],
     /// f_c(0), imposed exactly.
     pub at_zero: &'a [f64],
+    /// The pole relocation uses every `relocation_stride`-th sample (the residues all of them):
+    /// a few samples per unknown place the poles as well as all of a fine grid, at a fraction of
+    /// the cost.
+    pub relocation_stride: usize,
     /// The poles are placed by the first `relocate_with` functions; the others only get
     /// residues.
     pub relocate_with: usize,
@@ -120,7 +124,10 @@ fn fit_failed(what: &'static str) -> ModelError {
 /// eliminated by keeping the rows of Q^T [-W F_c Phi | W f_c] below the first n.
 fn relocate(problem: &FitProblem<'_>, poles: &[Pole]) -> Result<Vec<Pole>, ModelError> {
     let n: usize = poles.iter().map(|p| p.size()).sum();
-    let ns = problem.omega.len();
+    let rows: Vec<usize> = (0..problem.omega.len())
+        .step_by(problem.relocation_stride.max(1))
+        .collect();
+    let ns = rows.len();
     let nc = problem.relocate_with.min(problem.values.len());
     if 2 * ns <= 2 * n {
         return Err(fit_failed("pole relocation (fewer samples than unknowns)"));
@@ -130,21 +137,21 @@ fn relocate(problem: &FitProblem<'_>, poles: &[Pole]) -> Result<Vec<Pole>, Model
     let width = n + 1;
     let mut m = DMatrix::<f64>::zeros(2 * ns, n + nc * width);
     let mut phi = Vec::with_capacity(n);
-    for j in 0..ns {
-        basis(poles, C64::new(0.0, problem.omega[j]), &mut phi);
-        let wt = problem.relocation_weight[j];
+    for (j, &row) in rows.iter().enumerate() {
+        basis(poles, C64::new(0.0, problem.omega[row]), &mut phi);
+        let wt = problem.relocation_weight[row];
         for k in 0..n {
             let p = wt * phi[k];
             m[(2 * j, k)] = p.re;
             m[(2 * j + 1, k)] = p.im;
             for c in 0..nc {
-                let b = -problem.values[c][j] * p;
+                let b = -problem.values[c][row] * p;
                 m[(2 * j, n + c * width + k)] = b.re;
                 m[(2 * j + 1, n + c * width + k)] = b.im;
             }
         }
         for c in 0..nc {
-            let f = wt * problem.values[c][j];
+            let f = wt * problem.values[c][row];
             m[(2 * j, n + c * width + n)] = f.re;
             m[(2 * j + 1, n + c * width + n)] = f.im;
         }

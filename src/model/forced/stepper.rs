@@ -41,6 +41,11 @@ fn phi2(z: C64) -> C64 {
     }
 }
 
+/// Largest condition number |y| |z| / |z^T y| of a mode accepted: the modal form then keeps
+/// ten digits (the fits seen have up to 3e5; a nearly defective pair, 3e7, lost the second
+/// digit of a transfer).
+const MAX_CONDITION: f64 = 1e6;
+
 /// The diagonalised forced-response model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ForcedModel {
@@ -269,6 +274,16 @@ impl ForcedModel {
             if dependent {
                 return Err(ModelError::FitFailed {
                     what: "diagonalisation (eigenvectors dependent)",
+                });
+            }
+            // A mode whose eigenvalue is ill-conditioned (a nearly defective pair: two fitted
+            // poles that nearly coincide with large opposite residues) makes the modal sum
+            // cancel; its outputs would lose digits with the condition number.
+            let ny = y.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
+            let nz = z.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
+            if ny * nz > MAX_CONDITION * yz.norm() {
+                return Err(ModelError::FitFailed {
+                    what: "diagonalisation (a mode's eigenvalue is ill-conditioned)",
                 });
             }
             let zn: Vec<C64> = z.iter().map(|c| c / yz).collect();
