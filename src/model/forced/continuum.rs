@@ -281,6 +281,7 @@ pub fn fit_beam(p: &Params, probe_xi: f64, set: &FitSettings) -> Result<BeamFit,
     let relocation_w: Vec<f64> = dense.values[0].iter().map(|b| 1.0 / b.norm()).collect();
     let mut pairs = set.pairs;
     let mut attempts = 1;
+    let mut last: Option<Vec<Pole>> = None;
     while !done && pairs <= set.max_pairs {
         attempts += 1;
         let problem = FitProblem {
@@ -292,12 +293,18 @@ pub fn fit_beam(p: &Params, probe_xi: f64, set: &FitSettings) -> Result<BeamFit,
             relocate_with: 3,
             relocation_stride: dense.omega.len() / (RELOCATION_SAMPLES_PER_PAIR * pairs),
         };
-        if let Ok(fit) = vector_fit(
-            &problem,
-            &start_poles(pairs, set.f_max, cut),
-            set.iterations,
-        ) {
+        // Warm start: the last attempt's poles and the new pairs spread over the band.
+        let (start, iterations) = match last.take() {
+            Some(mut poles) => {
+                let added = pairs - poles.len();
+                poles.extend(start_poles(added, set.f_max, cut));
+                (poles, set.iterations - 1)
+            }
+            _ => (start_poles(pairs, set.f_max, cut), set.iterations),
+        };
+        if let Ok(fit) = vector_fit(&problem, &start, iterations) {
             let err = check(&fit, two_pi * set.f_check);
+            last = fit.poles.iter().all(|p| matches!(p, Pole::Pair(_))).then(|| fit.poles.clone());
             done = keep(fit, err, dense.omega.len(), attempts);
         }
         pairs += set.pairs_step.max(1);
