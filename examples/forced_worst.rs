@@ -100,7 +100,9 @@ fn main() {
                     let o = trackvehicle::model::Channel::ALL
                         .iter()
                         .find(|c| c.name() == w.output)
-                        .map_or(trackvehicle::model::forced::realization::PROBE, |c| c.index());
+                        .map_or(trackvehicle::model::forced::realization::PROBE, |c| {
+                            c.index()
+                        });
                     let i = w.input.index();
                     let ex = trackvehicle::model::forced::exact::ExactModel::new(&p, 0.0)
                         .transfer(sw)
@@ -123,7 +125,10 @@ fn main() {
                         .map(|(a, b)| ((l[a] - l[b]).norm() / l[a].norm().max(1.0), a))
                         .collect();
                     gaps.sort_by(|x, y| x.0.total_cmp(&y.0));
-                    println!("     smallest relative gaps {:?}", &gaps[..4.min(gaps.len())]);
+                    println!(
+                        "     smallest relative gaps {:?}",
+                        &gaps[..4.min(gaps.len())]
+                    );
                 }
                 rows.push((best, w.ratio, k));
             }

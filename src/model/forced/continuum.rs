@@ -196,9 +196,21 @@ fn start_poles(pairs: usize, f_hi: f64, cut: f64) -> Vec<Pole> {
         .collect()
 }
 
-/// Fits B at the wheel separations and at the probe (moving-frame position `probe_xi`). The
-/// result is the first attempt that meets `set.bound` on the validation grid, or the best one.
+/// Fits B at the wheel separations and at the probe (moving-frame position `probe_xi`): the
+/// first attempt that meets `set.bound` on the validation grid.
 pub fn fit_beam(p: &Params, probe_xi: f64, set: &FitSettings) -> Result<BeamFit, ModelError> {
+    fit_beam_with(p, probe_xi, set, Ok)
+}
+
+/// [`fit_beam`], each fit that meets the bound offered to `accept`; one it refuses (its error
+/// is kept) lets the order grow on. The result is the first accepted, or the last refusal, or
+/// [`ModelError::FitInaccurate`] with the best fit's error if none met the bound.
+pub fn fit_beam_with<T>(
+    p: &Params,
+    probe_xi: f64,
+    set: &FitSettings,
+    mut accept: impl FnMut(BeamFit) -> Result<T, ModelError>,
+) -> Result<T, ModelError> {
     let beam = MovingBeam::new(p);
     let l = p.oriented_lengths();
     let etas = [
@@ -232,21 +244,29 @@ pub fn fit_beam(p: &Params, probe_xi: f64, set: &FitSettings) -> Result<BeamFit,
         }
     };
     let cut = -p.track.k / (2.0 * p.rho_a());
-    let mut best: Option<BeamFit> = None;
+    // The best fit's error, frequency [Hz] and pairs; the last refusal; the accepted result.
+    let mut best = (f64::INFINITY, 0.0, 0);
+    let mut refused: Option<ModelError> = None;
+    let mut accepted: Option<T> = None;
     let mut keep = |fit: RationalFit, (err, om): (f64, f64), samples, attempts| {
-        let better = best
-            .as_ref()
-            .is_none_or(|b| b.max_error.is_nan() || b.max_error > err);
-        if better {
-            best = Some(BeamFit {
+        // (A NaN error is the worst of all.)
+        if err < best.0 || best.0.is_infinite() || best.0.is_nan() {
+            best = (err, om / two_pi, fit.order() / 2);
+        }
+        if err <= set.bound {
+            let found = BeamFit {
                 fit,
                 max_error: err,
                 worst_f: om / two_pi,
                 samples,
                 attempts,
-            });
+            };
+            match accept(found) {
+                Ok(t) => accepted = Some(t),
+                Err(e) => refused = Some(e),
+            }
         }
-        err <= set.bound
+        accepted.is_some()
     };
     // B(eta, 0), imposed exactly (both grids start at s = 0).
     let at_zero: Vec<f64> = dense.values.iter().map(|v| v[0].re).collect();
@@ -304,12 +324,22 @@ pub fn fit_beam(p: &Params, probe_xi: f64, set: &FitSettings) -> Result<BeamFit,
         };
         if let Ok(fit) = vector_fit(&problem, &start, iterations) {
             let err = check(&fit, two_pi * set.f_check);
-            last = fit.poles.iter().all(|p| matches!(p, Pole::Pair(_))).then(|| fit.poles.clone());
+            last = fit
+                .poles
+                .iter()
+                .all(|p| matches!(p, Pole::Pair(_)))
+                .then(|| fit.poles.clone());
             done = keep(fit, err, dense.omega.len(), attempts);
         }
         pairs += set.pairs_step.max(1);
     }
-    best.ok_or(ModelError::FitFailed {
-        what: "every order tried",
-    })
+    if let Some(t) = accepted {
+        return Ok(t);
+    }
+    Err(refused.unwrap_or(ModelError::FitInaccurate {
+        error: best.0,
+        bound: set.bound,
+        f_hz: best.1,
+        pairs: best.2,
+    }))
 }

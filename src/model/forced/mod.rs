@@ -20,7 +20,7 @@ pub mod stepper;
 use crate::model::error::ModelError;
 use crate::model::params::Params;
 use crate::model::response::InitialOffsets;
-use continuum::{fit_beam, BeamFit, FitSettings};
+use continuum::{fit_beam_with, BeamFit, FitSettings};
 use realization::Realization;
 use stepper::ForcedModel;
 use stepper::ForcedState;
@@ -54,38 +54,23 @@ impl ForcedResponse {
         settings: &FitSettings,
     ) -> Result<ForcedResponse, ModelError> {
         // A fit that meets its bound on the axis can still, beyond the fitted band, make the
-        // coupled model grow (or its modes dependent): then the fit is redone with more poles.
-        let mut set = *settings;
-        loop {
-            let fit = fit_beam(p, probe_xi, &set)?;
-            if fit.max_error.is_nan() || fit.max_error > set.bound {
-                return Err(ModelError::FitInaccurate {
-                    error: fit.max_error,
-                    bound: set.bound,
-                    f_hz: fit.worst_f,
-                    pairs: fit.fit.order() / 2,
+        // coupled model grow, or give a nearly defective pair of modes: the fit then goes on
+        // with more poles.
+        fit_beam_with(p, probe_xi, settings, |fit| {
+            let realization = Realization::new(p, &fit.fit);
+            let model = ForcedModel::new(&realization, accept_growing)?;
+            if !modal_form_holds(&realization, &model) {
+                return Err(ModelError::FitFailed {
+                    what: "diagonalisation (a nearly defective pair of modes)",
                 });
             }
-            let realization = Realization::new(p, &fit.fit);
-            let next = fit.fit.order() / 2 + set.pairs_step.max(1);
-            match ForcedModel::new(&realization, accept_growing) {
-                Ok(model) => {
-                    return Ok(ForcedResponse {
-                        fit,
-                        realization,
-                        model,
-                        lengths: p.oriented_lengths(),
-                    })
-                }
-                Err(ModelError::UnstableRealization { .. } | ModelError::FitFailed { .. })
-                    if next <= set.max_pairs =>
-                {
-                    set.pairs = next;
-                    set.first_attempt = false;
-                }
-                Err(e) => return Err(e),
-            }
-        }
+            Ok(ForcedResponse {
+                fit,
+                realization,
+                model,
+                lengths: p.oriented_lengths(),
+            })
+        })
     }
 
     /// The physical release (`initial.rail_static`): the vehicle at `initial` offsets from
@@ -115,6 +100,44 @@ impl ForcedResponse {
         }
         self.model.from_physical(&x, u)
     }
+}
+
+/// Condition number of a mode's eigenvalue above which the modal form is checked against the
+/// state-space model (the fits seen have up to 3e5; a nearly defective pair at 3e7 lost the
+/// second digit of a transfer).
+const CHECKED_CONDITION: f64 = 1e6;
+
+/// Whether the modal form equals the state-space model it diagonalises, checked where it can
+/// go wrong: near the worst-conditioned mode, if that one's condition exceeds
+/// [`CHECKED_CONDITION`] (otherwise the modal form keeps ten digits and is not checked). Every
+/// transfer within a tenth of the specification's allowance: 0.1 % of its value or 0.01 % of
+/// its largest over 0.1-600 Hz (taken from the modal form, right away from that mode).
+fn modal_form_holds(r: &Realization, m: &ForcedModel) -> bool {
+    let (cond, mode) = m.worst_condition;
+    if cond <= CHECKED_CONDITION {
+        return true;
+    }
+    let c = |w: f64| num_complex::Complex64::new(0.0, w);
+    let f = mode.im.abs().max(mode.re.abs());
+    let points = [0.9, 1.0, 1.1].map(|x| c(x * f));
+    let dense: Vec<_> = points.iter().map(|s| r.transfer(*s)).collect();
+    let band: Vec<_> = accuracy::log_grid(0.1, 600.0, 60)
+        .into_iter()
+        .map(|f| c(2.0 * std::f64::consts::PI * f))
+        .collect();
+    let (rows, cols) = dense[0].shape();
+    (0..rows).all(|o| {
+        (0..cols).all(|i| {
+            let top = band
+                .iter()
+                .map(|s| m.transfer(*s, o, i).norm())
+                .fold(0.0, f64::max);
+            points.iter().zip(&dense).all(|(s, d)| {
+                let e = (m.transfer(*s, o, i) - d[(o, i)]).norm();
+                e <= (1e-3 * d[(o, i)].norm()).max(1e-4 * top)
+            })
+        })
+    })
 }
 
 /// One input of the model.

@@ -41,11 +41,6 @@ fn phi2(z: C64) -> C64 {
     }
 }
 
-/// Largest condition number |y| |z| / |z^T y| of a mode accepted: the modal form then keeps
-/// ten digits (the fits seen have up to 3e5; a nearly defective pair, 3e7, lost the second
-/// digit of a transfer).
-const MAX_CONDITION: f64 = 1e6;
-
 /// The diagonalised forced-response model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ForcedModel {
@@ -64,6 +59,8 @@ pub struct ForcedModel {
     hot: Tables,
     /// The state jump per unit input jump, for starting from a physical state.
     b1: DMatrix<f64>,
+    /// The largest condition number |y| |z| / |z^T y| of a mode's eigenvalue, and that mode.
+    pub worst_condition: (f64, C64),
     /// V^{-1} rows of the representatives (to project a physical state).
     v_inv: DMatrix<C64>,
 }
@@ -263,6 +260,7 @@ impl ForcedModel {
         let m = reps.len();
         let (mut ys_re, mut ys_im) = (DMatrix::zeros(n, m), DMatrix::zeros(n, m));
         let (mut zs_re, mut zs_im) = (DMatrix::zeros(n, m), DMatrix::zeros(n, m));
+        let mut worst_condition = (0.0, C64::new(0.0, 0.0));
         for (k, lam) in reps.iter().enumerate() {
             let (y, z) = hess
                 .eigenvectors(*lam, 2)
@@ -276,15 +274,13 @@ impl ForcedModel {
                     what: "diagonalisation (eigenvectors dependent)",
                 });
             }
-            // A mode whose eigenvalue is ill-conditioned (a nearly defective pair: two fitted
-            // poles that nearly coincide with large opposite residues) makes the modal sum
-            // cancel; its outputs would lose digits with the condition number.
+            // The eigenvalue's condition number: a nearly defective pair makes the modal sum
+            // cancel and lose digits with it (ForcedResponse then checks the modal form).
             let ny = y.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
             let nz = z.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
-            if ny * nz > MAX_CONDITION * yz.norm() {
-                return Err(ModelError::FitFailed {
-                    what: "diagonalisation (a mode's eigenvalue is ill-conditioned)",
-                });
+            let cond = ny * nz / yz.norm();
+            if cond.is_nan() || cond > worst_condition.0 {
+                worst_condition = (cond, *lam);
             }
             let zn: Vec<C64> = z.iter().map(|c| c / yz).collect();
             for c in 0..n {
@@ -360,6 +356,7 @@ impl ForcedModel {
             hot,
             b1: r.b1.clone(),
             v_inv,
+            worst_condition,
         })
     }
 
