@@ -4,7 +4,8 @@
 //! samples, and the worst frequency-response error against the exact model over 0.1-500 Hz;
 //! the slowest and the least accurate sets are listed at the end (docs/performance.md).
 //!
-//! `cargo run --release --example forced_worst -- [SETS]` (default 300).
+//! `cargo run --release --example forced_worst -- [SETS]` (default 300); `-- default` times the
+//! default parameters alone.
 
 use std::time::Instant;
 
@@ -60,6 +61,24 @@ fn random(rng: &mut Rng) -> Params {
 }
 
 fn main() {
+    if std::env::args().nth(1).as_deref() == Some("default") {
+        // The defaults alone, the minimum of 200 start-ups (for profiling and A/B runs).
+        let p = Params::default();
+        let mut best = f64::INFINITY;
+        for _ in 0..200 {
+            let t = Instant::now();
+            let f = ForcedResponse::new(&p, 0.0, false).expect("forced model");
+            best = best.min(t.elapsed().as_secs_f64() * 1e3);
+            std::hint::black_box(f);
+        }
+        let f = ForcedResponse::new(&p, 0.0, false).expect("forced model");
+        println!(
+            "defaults: start-up {best:.3} ms (minimum of 200), {} pairs, {} attempts",
+            f.fit.fit.order() / 2,
+            f.fit.attempts
+        );
+        return;
+    }
     let sets: usize = std::env::args()
         .nth(1)
         .and_then(|a| a.parse().ok())

@@ -30,6 +30,9 @@ pub const FUNCTIONS: usize = 5;
 /// through it are measured against 0.1 % of their own largest value there.
 const FLOOR: f64 = 1e-3;
 
+/// The first attempt fits every FIRST_STRIDE-th point of the validation grid.
+const FIRST_STRIDE: usize = 2;
+
 /// Samples per pole pair in an attempt's pole relocation (the grid thinned to about this).
 const RELOCATION_SAMPLES_PER_PAIR: usize = 6;
 
@@ -38,13 +41,9 @@ const RELOCATION_SAMPLES_PER_PAIR: usize = 6;
 pub struct FitSettings {
     /// Pole pairs of the first attempt.
     pub pairs: usize,
-    /// Whether the first attempt is on log-spaced samples (cheap, enough for the defaults);
-    /// otherwise every attempt is on the validation grid.
+    /// Whether the first attempt is made on every other point of the validation grid (cheap,
+    /// enough for the defaults and for half the random sets).
     pub first_attempt: bool,
-    /// Log-spaced samples of the first attempt (plus s = 0).
-    pub samples: usize,
-    /// Upper end of the first attempt's band [Hz].
-    pub f_first: f64,
     /// Relocations of the first attempt.
     pub first_iterations: usize,
     /// Pairs added per further attempt (on the validation grid).
@@ -69,8 +68,6 @@ impl Default for FitSettings {
         FitSettings {
             pairs: 12,
             first_attempt: true,
-            samples: 80,
-            f_first: 800.0,
             first_iterations: 3,
             pairs_step: 4,
             max_pairs: 36,
@@ -112,10 +109,23 @@ impl Sampled {
         let mut values: Vec<Vec<C64>> = (0..FUNCTIONS)
             .map(|_| Vec::with_capacity(omega.len()))
             .collect();
+        // B(L_2 - L_1) and B(0), and the probe's two, are pairs L = L_1 - L_2 apart: their
+        // exponentials are shared (beam.rs, PairGreen).
+        let span = etas[1];
         for &om in &omega {
             let f = beam.factor(C64::new(0.0, om))?;
-            for (c, eta) in etas.iter().enumerate() {
-                values[c].push(f.green_value(*eta));
+            let pair = f.pair(span);
+            let [behind, _] = pair.values(&f, etas[2]);
+            let [probe1, probe2] = pair.values(&f, etas[3]);
+            let row = [
+                f.green_value(0.0),
+                f.green_value(span),
+                behind,
+                probe1,
+                probe2,
+            ];
+            for (v, x) in values.iter_mut().zip(row) {
+                v.push(x);
             }
         }
         Ok(Sampled { omega, values })
@@ -133,14 +143,16 @@ impl Sampled {
     /// Largest weighted error of `fit` and its frequency [rad/s], over omega <= `up_to`.
     fn error(&self, fit: &RationalFit, weight: &[Vec<f64>], up_to: f64) -> (f64, f64) {
         let mut worst = (0.0, 0.0);
+        let (mut phi, mut at) = (Vec::new(), [C64::new(0.0, 0.0); FUNCTIONS]);
         for (j, &om) in self
             .omega
             .iter()
             .enumerate()
             .filter(|(_, om)| **om <= up_to)
         {
+            fit.eval_all(C64::new(0.0, om), &mut phi, &mut at);
             for (c, v) in self.values.iter().enumerate() {
-                let e = (fit.eval(c, C64::new(0.0, om)) - v[j]).norm() * weight[c][j];
+                let e = (at[c] - v[j]).norm() * weight[c][j];
                 // (NaN is the worst of all.)
                 if e.is_nan() || e > worst.0 {
                     worst = (e, om);
@@ -272,15 +284,23 @@ pub fn fit_beam_with<T>(
     let at_zero: Vec<f64> = dense.values.iter().map(|v| v[0].re).collect();
     let mut done = false;
     if set.first_attempt {
-        // The first attempt: log-spaced samples, poles placed relative to B(0).
-        let mut omega = vec![0.0];
-        omega.extend(
-            (0..set.samples).map(|j| {
-                lo * (two_pi * set.f_first / lo).powf(j as f64 / (set.samples - 1) as f64)
-            }),
-        );
-        let first = Sampled::new(&beam, &etas, omega)?;
-        let first_w = first.weights(&scale);
+        // The first attempt: every other point of the validation grid (the residues checked on
+        // all of them and the midpoints), poles placed relative to B(0).
+        let keep_every = |v: &[f64]| {
+            v.iter()
+                .step_by(FIRST_STRIDE)
+                .copied()
+                .collect::<Vec<f64>>()
+        };
+        let first = Sampled {
+            omega: keep_every(&dense.omega),
+            values: dense
+                .values
+                .iter()
+                .map(|v| v.iter().step_by(FIRST_STRIDE).copied().collect())
+                .collect(),
+        };
+        let first_w: Vec<Vec<f64>> = dense_w.iter().map(|w| keep_every(w)).collect();
         let relocation_w: Vec<f64> = first.values[0].iter().map(|b| 1.0 / b.norm()).collect();
         let problem = FitProblem {
             omega: &first.omega,
@@ -291,7 +311,7 @@ pub fn fit_beam_with<T>(
             relocate_with: 3,
             relocation_stride: 1,
         };
-        let start = start_poles(set.pairs, set.f_first, cut);
+        let start = start_poles(set.pairs, set.f_max, cut);
         if let Ok(fit) = vector_fit(&problem, &start, set.first_iterations) {
             let err = check(&fit, two_pi * set.f_check);
             done = keep(fit, err, first.omega.len(), 1);

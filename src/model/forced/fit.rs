@@ -64,12 +64,17 @@ impl RationalFit {
 
     /// Function `f` of the fit at s.
     pub fn eval(&self, f: usize, s: C64) -> C64 {
-        let mut phi = Vec::with_capacity(self.order());
-        basis(&self.poles, s, &mut phi);
-        phi.iter()
-            .zip(&self.coefficients[f])
-            .map(|(p, c)| p * *c)
-            .sum()
+        let mut out = vec![C64::new(0.0, 0.0); self.coefficients.len()];
+        self.eval_all(s, &mut Vec::new(), &mut out);
+        out[f]
+    }
+
+    /// Every function of the fit at s into `out`, the basis formed once (in `phi`).
+    pub fn eval_all(&self, s: C64, phi: &mut Vec<C64>, out: &mut [C64]) {
+        basis(&self.poles, s, phi);
+        for (o, c) in out.iter_mut().zip(&self.coefficients) {
+            *o = phi.iter().zip(c).map(|(p, c)| p * *c).sum();
+        }
     }
 }
 

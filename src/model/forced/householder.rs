@@ -9,6 +9,9 @@ use nalgebra::{DMatrix, DVector};
 /// Triangularises the first `k` columns of `a` (rows >= k), applying every reflection to all
 /// of `a`'s columns: afterwards the first k columns hold R above the diagonal and zeros below,
 /// the others Q^T times their old values. False if a column is zero (rank deficient).
+/// Compiled also for AVX2 and chosen at run time, as the forced model's other loops; the sums
+/// run across lanes in a fixed order, so the bits do not depend on the processor.
+#[multiversion::multiversion(targets("x86_64+avx2+avx"))]
 pub fn triangularise(a: &mut DMatrix<f64>, k: usize) -> bool {
     let (m, cols) = a.shape();
     let data = a.as_mut_slice();
@@ -41,6 +44,7 @@ pub fn triangularise(a: &mut DMatrix<f64>, k: usize) -> bool {
 
 /// x . y with eight partial sums (a single running sum cannot be vectorised: the compiler
 /// keeps the order of the additions).
+#[inline(always)]
 fn dot(x: &[f64], y: &[f64]) -> f64 {
     let mut acc = [0.0; 8];
     let (xc, yc) = (x.chunks_exact(8), y.chunks_exact(8));
