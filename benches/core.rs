@@ -101,21 +101,16 @@ fn forced(c: &mut Criterion) {
     g.bench_function("start-up (fit + realization + modal form)", |b| {
         b.iter(|| ForcedResponse::new(black_box(&p), 0.0, false).unwrap())
     });
-    // The softer track (first attempt suffices) and a lightly damped long vehicle that
-    // needs the validation grid and more pole pairs (the slow kind in docs/performance.md).
+    // The softer track (the first attempt suffices) and the set of 300 random ones
+    // that needed the most pole pairs (examples/params/hardest_fit.json, docs/forced.md).
     let mut soft = p;
     soft.track.s = 2e7;
     soft.track.k = 1e4;
     soft.v = 40.0;
-    let mut hard = p;
-    hard.track.k = 0.45 * p.track.k;
-    hard.track.area = 2.0 * p.track.area;
-    hard.track.s = 3.0 * p.track.s;
-    hard.vehicle.l1 = 9.0;
-    hard.vehicle.l2 = 9.0;
+    let hard = Params::from_json(include_str!("../examples/params/hardest_fit.json")).unwrap();
     for (name, q) in [
         ("softer track", soft),
-        ("light damping, 18 m wheelbase", hard),
+        ("the hardest of 300 random sets", hard),
     ] {
         g.bench_function(format!("start-up, {name}"), |b| {
             b.iter(|| ForcedResponse::new(black_box(&q), 0.0, false).unwrap())

@@ -86,6 +86,8 @@ fn main() {
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
     let freqs = log_grid(0.1, 500.0, 200);
     let mut rows = Vec::new();
+    // The set that needed the most pole pairs, as JSON (for examples/fit_receptance.rs).
+    let mut most = (0, 0, Params::default());
     for k in 0..sets {
         let p = random(&mut rng);
         if std::env::var("ONLY").is_ok_and(|o| o != k.to_string()) {
@@ -150,6 +152,9 @@ fn main() {
                     );
                 }
                 rows.push((best, w.ratio, k));
+                if f.fit.fit.order() / 2 > most.0 {
+                    most = (f.fit.fit.order() / 2, k, p);
+                }
             }
             Err(e) => println!("{k:3}: FAILED: {e}\n     {p:?}"),
         }
@@ -164,4 +169,10 @@ fn main() {
     );
     rows.sort_by(|a, b| b.1.total_cmp(&a.1));
     println!("least accurate {:?}", &rows[..rows.len().min(5)]);
+    println!(
+        "most pole pairs: {} (set {}): {}",
+        most.0,
+        most.1,
+        serde_json::to_string(&most.2).expect("parameters as JSON")
+    );
 }

@@ -70,7 +70,7 @@ impl Default for FitSettings {
             first_attempt: true,
             first_iterations: 3,
             pairs_step: 4,
-            max_pairs: 36,
+            max_pairs: 48,
             iterations: 4,
             f_max: 800.0,
             f_check: 600.0,
@@ -211,17 +211,27 @@ fn start_poles(pairs: usize, f_hi: f64, cut: f64) -> Vec<Pole> {
 /// Fits B at the wheel separations and at the probe (moving-frame position `probe_xi`): the
 /// first attempt that meets `set.bound` on the validation grid.
 pub fn fit_beam(p: &Params, probe_xi: f64, set: &FitSettings) -> Result<BeamFit, ModelError> {
-    fit_beam_with(p, probe_xi, set, Ok)
+    fit_beam_with(p, probe_xi, set, Ok::<BeamFit, Refusal>)
+}
+
+/// Why a fit offered to [`fit_beam_with`]'s `accept` was refused, and whether to go on.
+#[derive(Debug)]
+pub enum Refusal {
+    /// Try the next order.
+    Retry(ModelError),
+    /// No order will do: end the search with this error.
+    Stop(ModelError),
 }
 
 /// [`fit_beam`], each fit that meets the bound offered to `accept`; one it refuses (its error
-/// is kept) lets the order grow on. The result is the first accepted, or the last refusal, or
-/// [`ModelError::FitInaccurate`] with the best fit's error if none met the bound.
+/// is kept) lets the order grow on, unless it says stop. The result is the first accepted, or
+/// the last refusal, or [`ModelError::FitInaccurate`] with the best fit's error if none met the
+/// bound.
 pub fn fit_beam_with<T>(
     p: &Params,
     probe_xi: f64,
     set: &FitSettings,
-    mut accept: impl FnMut(BeamFit) -> Result<T, ModelError>,
+    mut accept: impl FnMut(BeamFit) -> Result<T, Refusal>,
 ) -> Result<T, ModelError> {
     let beam = MovingBeam::new(p);
     let l = p.oriented_lengths();
@@ -237,7 +247,19 @@ pub fn fit_beam_with<T>(
     let lo = two_pi * 0.02;
     let ratio = 10f64.powf(1.0 / set.per_decade as f64) - 1.0;
     let grid = validation_grid(&beam, eta_max, lo, two_pi * set.f_max, ratio)?;
-    let mid: Vec<f64> = grid.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
+    let mut mid: Vec<f64> = grid.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
+    // Around the branch point the functions turn fastest (and B(L) can have a zero next to
+    // it): checked there at a quarter of the cut's distance from the axis as well.
+    let cut = beam.cut();
+    if let Some(edge) = cut.gap {
+        let d = -cut.re_max;
+        let check_hi = two_pi * set.f_check;
+        mid.extend(
+            (-24..=24)
+                .map(|k| edge + 0.25 * d * k as f64)
+                .filter(|w| *w > lo && *w <= check_hi),
+        );
+    }
     let dense = Sampled::new(&beam, &etas, grid)?;
     let between = Sampled::new(&beam, &etas, mid)?;
     let scale: Vec<f64> = dense
@@ -259,6 +281,7 @@ pub fn fit_beam_with<T>(
     // The best fit's error, frequency [Hz] and pairs; the last refusal; the accepted result.
     let mut best = (f64::INFINITY, 0.0, 0);
     let mut refused: Option<ModelError> = None;
+    let mut stop = false;
     let mut accepted: Option<T> = None;
     let mut keep = |fit: RationalFit, (err, om): (f64, f64), samples, attempts| {
         // (A NaN error is the worst of all.)
@@ -275,10 +298,14 @@ pub fn fit_beam_with<T>(
             };
             match accept(found) {
                 Ok(t) => accepted = Some(t),
-                Err(e) => refused = Some(e),
+                Err(Refusal::Retry(e)) => refused = Some(e),
+                Err(Refusal::Stop(e)) => {
+                    refused = Some(e);
+                    stop = true;
+                }
             }
         }
-        accepted.is_some()
+        accepted.is_some() || stop
     };
     // B(eta, 0), imposed exactly (both grids start at s = 0).
     let at_zero: Vec<f64> = dense.values.iter().map(|v| v[0].re).collect();
@@ -330,7 +357,7 @@ pub fn fit_beam_with<T>(
             weight: &dense_w,
             relocation_weight: &relocation_w,
             at_zero: &at_zero,
-            relocate_with: 3,
+            relocate_with: FUNCTIONS,
             relocation_stride: dense.omega.len() / (RELOCATION_SAMPLES_PER_PAIR * pairs),
         };
         // Warm start: the last attempt's poles and the new pairs spread over the band.

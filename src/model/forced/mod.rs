@@ -20,7 +20,7 @@ pub mod stepper;
 use crate::model::error::ModelError;
 use crate::model::params::Params;
 use crate::model::response::InitialOffsets;
-use continuum::{fit_beam_with, BeamFit, FitSettings};
+use continuum::{fit_beam_with, BeamFit, FitSettings, Refusal};
 use realization::Realization;
 use stepper::ForcedModel;
 use stepper::ForcedState;
@@ -55,14 +55,57 @@ impl ForcedResponse {
     ) -> Result<ForcedResponse, ModelError> {
         // A fit that meets its bound on the axis can still, beyond the fitted band, make the
         // coupled model grow, or give a nearly defective pair of modes: the fit then goes on
-        // with more poles.
-        fit_beam_with(p, probe_xi, settings, |fit| {
+        // with more poles. If no order helps and the growing mode lies beyond the band, the
+        // band is extended past it and the search made again.
+        let mut set = *settings;
+        let two_pi = 2.0 * std::f64::consts::PI;
+        loop {
+            match Self::search(p, probe_xi, accept_growing, &set) {
+                Err(ModelError::UnstableRealization { w })
+                    if w.im.abs() > 0.8 * two_pi * set.f_max
+                        && set.f_max < settings.f_max * 4.0 =>
+                {
+                    set.f_max = (1.3 * w.im.abs() / two_pi).max(1.5 * set.f_max);
+                }
+                other => return other,
+            }
+        }
+    }
+
+    /// One search of the fit's orders for `set`, each fit that meets its bound realised.
+    fn search(
+        p: &Params,
+        probe_xi: f64,
+        accept_growing: bool,
+        set: &FitSettings,
+    ) -> Result<ForcedResponse, ModelError> {
+        let band = 2.0 * std::f64::consts::PI * set.f_max;
+        fit_beam_with(p, probe_xi, set, |fit| {
             let realization = Realization::new(p, &fit.fit);
-            let model = ForcedModel::new(&realization, accept_growing)?;
-            if !modal_form_holds(&realization, &model) {
-                return Err(ModelError::FitFailed {
+            let model = ForcedModel::new(&realization, accept_growing).map_err(|e| match e {
+                // Growing beyond the band: the band, not the order, is what to change.
+                ModelError::UnstableRealization { w } if w.im.abs() > 0.8 * band => {
+                    Refusal::Stop(e)
+                }
+                e => Refusal::Retry(e),
+            })?;
+            // A fit that needed the validation grid (the harder sets) is held to the
+            // specification itself: its transfer functions against the exact model (which
+            // also catches a modal form spoilt by a nearly defective pair); the first attempt's
+            // fit (the defaults, half the random sets) only to its modal form.
+            if fit.attempts == 1 && !modal_form_holds(&realization, &model) {
+                return Err(Refusal::Retry(ModelError::FitFailed {
                     what: "diagonalisation (a nearly defective pair of modes)",
-                });
+                }));
+            }
+            if fit.attempts > 1 {
+                let worst = accuracy::worst_error(p, probe_xi, &model, &check_frequencies(p))
+                    .map_err(Refusal::Stop)?;
+                if worst.ratio.is_nan() || worst.ratio > ACCEPTED_RATIO {
+                    return Err(Refusal::Retry(ModelError::FitFailed {
+                        what: "the check of its transfer functions against the exact model",
+                    }));
+                }
             }
             Ok(ForcedResponse {
                 fit,
@@ -100,6 +143,28 @@ impl ForcedResponse {
         }
         self.model.from_physical(&x, u)
     }
+}
+
+/// Largest error / allowance of a fit checked against the exact transfer functions
+/// ([`accuracy::worst_error`]) accepted: half the specification's bar.
+const ACCEPTED_RATIO: f64 = 0.5;
+
+/// The frequencies [Hz] of that check: 120 log-spaced from 0.1 to 500 Hz, and 25 around the
+/// cut's branch point (spaced by a quarter of the cut's distance from the axis), where the
+/// transfers turn fastest.
+fn check_frequencies(p: &Params) -> Vec<f64> {
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let mut f = accuracy::log_grid(0.1, 500.0, 120);
+    let cut = crate::model::beam::MovingBeam::new(p).cut();
+    if let Some(edge) = cut.gap {
+        let d = -cut.re_max;
+        f.extend(
+            (-12..=12)
+                .map(|k| (edge + 0.25 * d * k as f64) / two_pi)
+                .filter(|x| *x > 0.1 && *x < 500.0),
+        );
+    }
+    f
 }
 
 /// Condition number of a mode's eigenvalue above which the modal form is checked against the
