@@ -11,6 +11,7 @@ use std::time::Instant;
 
 use trackvehicle::model::forced::accuracy::{log_grid, worst_error};
 use trackvehicle::model::forced::continuum::{fit_beam, FitSettings};
+use trackvehicle::model::forced::realization::OUTPUTS;
 use trackvehicle::model::forced::ForcedResponse;
 use trackvehicle::model::Params;
 
@@ -108,9 +109,26 @@ fn main() {
                 let fit_ms = t.elapsed().as_secs_f64() * 1e3;
                 drop(refit);
                 let w = worst_error(&p, 0.0, &f.model, &freqs).expect("exact model");
+                // One step of 1 ms with every input ramping and all outputs read (the minimum
+                // of 20 batches of 200).
+                let mut s = f.model.quiet();
+                let mut step_ns = f64::INFINITY;
+                for _ in 0..20 {
+                    let t = Instant::now();
+                    for _ in 0..200 {
+                        s.u = [1e-4, 2e-4, 10.0, 20.0, 30.0, 40.0];
+                        s.u_dot = [1e-3, -1e-3, 1.0, -1.0, 2.0, -2.0];
+                        f.model.step(&mut s, 1e-3);
+                        let mut y = [0.0; OUTPUTS];
+                        f.model.outputs_into(&s, &mut y);
+                        std::hint::black_box(y);
+                    }
+                    step_ns = step_ns.min(t.elapsed().as_secs_f64() * 1e9 / 200.0);
+                }
                 let damping = p.track.k / (2.0 * (p.rho_a() * p.track.s).sqrt());
                 println!(
-                    "{k:3}: {best:7.2} ms (fit {fit_ms:.2} ms), {:2} pairs, {:3} samples, {} attempts, foundation damping ratio {damping:.3}, v/v_cr {:.2}, worst {w}",
+                    "{k:3}: {best:7.2} ms (fit {fit_ms:.2} ms), step {step_ns:.0} ns, {:2} modes, {:2} pairs, {:3} samples, {} attempts, foundation damping ratio {damping:.3}, v/v_cr {:.2}, worst {w}",
+                    f.model.modes(),
                     f.fit.fit.order() / 2,
                     f.fit.samples,
                     f.fit.attempts,

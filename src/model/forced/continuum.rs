@@ -277,7 +277,6 @@ pub fn fit_beam_with<T>(
             a
         }
     };
-    let cut = -p.track.k / (2.0 * p.rho_a());
     // The best fit's error, frequency [Hz] and pairs; the last refusal; the accepted result.
     let mut best = (f64::INFINITY, 0.0, 0);
     let mut refused: Option<ModelError> = None;
@@ -338,7 +337,7 @@ pub fn fit_beam_with<T>(
             relocate_with: 3,
             relocation_stride: 1,
         };
-        let start = start_poles(set.pairs, set.f_max, cut);
+        let start = start_poles(set.pairs, set.f_max, cut.re_max);
         if let Ok(fit) = vector_fit(&problem, &start, set.first_iterations) {
             let err = check(&fit, two_pi * set.f_check);
             done = keep(fit, err, first.omega.len(), 1);
@@ -363,11 +362,11 @@ pub fn fit_beam_with<T>(
         // Warm start: the last attempt's poles and the new pairs spread over the band.
         let (start, iterations) = match last.take() {
             Some(mut poles) => {
-                let added = pairs - poles.len();
-                poles.extend(start_poles(added, set.f_max, cut));
-                (poles, set.iterations - 1)
+                let added = pairs.saturating_sub(poles.len());
+                poles.extend(start_poles(added, set.f_max, cut.re_max));
+                (poles, set.iterations.saturating_sub(1).max(1))
             }
-            _ => (start_poles(pairs, set.f_max, cut), set.iterations),
+            _ => (start_poles(pairs, set.f_max, cut.re_max), set.iterations),
         };
         if let Ok(fit) = vector_fit(&problem, &start, iterations) {
             let err = check(&fit, two_pi * set.f_check);
