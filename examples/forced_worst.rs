@@ -74,8 +74,9 @@ fn main() {
         }
         let f = ForcedResponse::new(&p, 0.0, false).expect("forced model");
         println!(
-            "defaults: start-up {best:.3} ms (minimum of 200), {} pairs, {} attempts",
+            "defaults: start-up {best:.3} ms (minimum of 200), {} pairs, {} modes, {} attempts",
             f.fit.fit.order() / 2,
+            f.model.modes(),
             f.fit.attempts
         );
         return;
