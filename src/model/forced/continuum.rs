@@ -8,12 +8,14 @@
 //! of the distance to that edge (a branch point) and, for eta != 0, oscillates like
 //! e^{i kappa(omega) eta} with the rail's wave number kappa (a wave between the wheels). A light
 //! foundation damping puts the cut close to the axis, a long wheelbase or a far probe makes the
-//! oscillation fast: both need more samples and more poles. Sixty log-spaced samples and twelve
-//! pole pairs (the first attempt, enough for the defaults) miss such functions between the
-//! samples. So the fit is validated on a grid spaced by what the functions do (a fraction of the
-//! frequency, of the distance to the branch point and of the wave's period in omega at the
-//! largest eta) and on the midpoints of that grid, each function against its own size; where
-//! that fails, the fit is redone on that grid with more poles until the bound holds.
+//! oscillation fast: both need more samples and more poles. The first version's sixty
+//! log-spaced samples and twelve pole pairs missed such functions between the samples. So the
+//! fit is validated on a grid spaced by what the functions do (a fraction of the frequency, of
+//! the distance to the branch point and of the wave's period in omega at the largest eta), on
+//! the midpoints of that grid and around the branch point, each function against its own size.
+//! The first attempt (twelve pairs on every other point of the grid) suffices for the defaults;
+//! where it fails, the fit is redone on the whole grid with more poles until the bound holds
+//! and the caller accepts it (`ForcedResponse::new` realises each candidate and checks it).
 
 use num_complex::Complex64 as C64;
 
