@@ -197,6 +197,21 @@ pub fn validation_grid(
     Ok(out)
 }
 
+/// 2 `half` + 1 angular frequencies [rad/s] around the cut's branch point -k/(2 rho A) + i G,
+/// a quarter of the cut's distance from the axis apart, those within (lo, hi]; none if the gap
+/// is closed.
+pub fn around_branch_point(beam: &MovingBeam, half: i32, lo: f64, hi: f64) -> Vec<f64> {
+    let cut = beam.cut();
+    let Some(edge) = cut.gap else {
+        return Vec::new();
+    };
+    let d = -cut.re_max;
+    (-half..=half)
+        .map(|k| edge + 0.25 * d * k as f64)
+        .filter(|w| *w > lo && *w <= hi)
+        .collect()
+}
+
 /// Start poles: pairs spread over the band (log-spaced from 1 Hz to `f_hi`), damped by a
 /// tenth of their frequency, left of the cut.
 fn start_poles(pairs: usize, f_hi: f64, cut: f64) -> Vec<Pole> {
@@ -251,17 +266,9 @@ pub fn fit_beam_with<T>(
     let grid = validation_grid(&beam, eta_max, lo, two_pi * set.f_max, ratio)?;
     let mut mid: Vec<f64> = grid.windows(2).map(|w| 0.5 * (w[0] + w[1])).collect();
     // Around the branch point the functions turn fastest (and B(L) can have a zero next to
-    // it): checked there at a quarter of the cut's distance from the axis as well.
+    // it): checked there as well.
+    mid.extend(around_branch_point(&beam, 24, lo, two_pi * set.f_check));
     let cut = beam.cut();
-    if let Some(edge) = cut.gap {
-        let d = -cut.re_max;
-        let check_hi = two_pi * set.f_check;
-        mid.extend(
-            (-24..=24)
-                .map(|k| edge + 0.25 * d * k as f64)
-                .filter(|w| *w > lo && *w <= check_hi),
-        );
-    }
     let dense = Sampled::new(&beam, &etas, grid)?;
     let between = Sampled::new(&beam, &etas, mid)?;
     let scale: Vec<f64> = dense

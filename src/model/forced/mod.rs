@@ -154,16 +154,13 @@ const ACCEPTED_RATIO: f64 = 0.5;
 /// transfers turn fastest.
 fn check_frequencies(p: &Params) -> Vec<f64> {
     let two_pi = 2.0 * std::f64::consts::PI;
+    let beam = crate::model::beam::MovingBeam::new(p);
     let mut f = accuracy::log_grid(0.1, 500.0, 120);
-    let cut = crate::model::beam::MovingBeam::new(p).cut();
-    if let Some(edge) = cut.gap {
-        let d = -cut.re_max;
-        f.extend(
-            (-12..=12)
-                .map(|k| (edge + 0.25 * d * k as f64) / two_pi)
-                .filter(|x| *x > 0.1 && *x < 500.0),
-        );
-    }
+    f.extend(
+        continuum::around_branch_point(&beam, 12, two_pi * 0.1, two_pi * 500.0)
+            .into_iter()
+            .map(|w| w / two_pi),
+    );
     f
 }
 
