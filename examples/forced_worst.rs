@@ -5,7 +5,9 @@
 //! the slowest and the least accurate sets are listed at the end (docs/performance.md).
 //!
 //! `cargo run --release --example forced_worst -- [SETS]` (default 300); `-- default` times the
-//! default parameters alone.
+//! default parameters alone. `BAND=2000` (Hz) holds the transfers to that band instead of
+//! 500 Hz: the fit validated to 1.1 x BAND, its grid to 1.3 x BAND, up to 80 pole pairs
+//! (docs/forced.md, "The 2 kHz band").
 
 use std::time::Instant;
 
@@ -61,18 +63,41 @@ fn random(rng: &mut Rng) -> Params {
     p
 }
 
+/// The fit's settings and the checked band [Hz]: the defaults and 500 Hz, or those for the band
+/// in the environment's BAND.
+fn settings() -> (FitSettings, f64) {
+    match std::env::var("BAND")
+        .ok()
+        .and_then(|b| b.parse::<f64>().ok())
+    {
+        Some(band) => (
+            FitSettings {
+                f_spec: band,
+                f_check: 1.1 * band,
+                f_max: 1.3 * band,
+                max_pairs: 80,
+                ..FitSettings::default()
+            },
+            band,
+        ),
+        None => (FitSettings::default(), 500.0),
+    }
+}
+
 fn main() {
+    let (set, band) = settings();
+    let form = |p: &Params| ForcedResponse::with_settings(p, 0.0, false, &set);
     if std::env::args().nth(1).as_deref() == Some("default") {
         // The defaults alone, the minimum of 200 start-ups (for profiling and A/B runs).
         let p = Params::default();
         let mut best = f64::INFINITY;
         for _ in 0..200 {
             let t = Instant::now();
-            let f = ForcedResponse::new(&p, 0.0, false).expect("forced model");
+            let f = form(&p).expect("forced model");
             best = best.min(t.elapsed().as_secs_f64() * 1e3);
             std::hint::black_box(f);
         }
-        let f = ForcedResponse::new(&p, 0.0, false).expect("forced model");
+        let f = form(&p).expect("forced model");
         println!(
             "defaults: start-up {best:.3} ms (minimum of 200), {} pairs, {} modes, {} attempts",
             f.fit.fit.order() / 2,
@@ -86,7 +111,7 @@ fn main() {
         .and_then(|a| a.parse().ok())
         .unwrap_or(300);
     let mut rng = Rng(0x9e37_79b9_7f4a_7c15);
-    let freqs = log_grid(0.1, 500.0, 200);
+    let freqs = log_grid(0.1, band, if band > 500.0 { 300 } else { 200 });
     let mut rows = Vec::new();
     // The set that needed the most pole pairs, as JSON (for examples/fit_receptance.rs).
     let mut most = (0, 0, Params::default());
@@ -99,14 +124,14 @@ fn main() {
         let mut made = None;
         for _ in 0..3 {
             let t = Instant::now();
-            let r = ForcedResponse::new(&p, 0.0, false);
+            let r = form(&p);
             best = best.min(t.elapsed().as_secs_f64() * 1e3);
             made = Some(r);
         }
         match made.expect("three tries") {
             Ok(f) => {
                 let t = Instant::now();
-                let refit = fit_beam(&p, 0.0, &FitSettings::default());
+                let refit = fit_beam(&p, 0.0, &set);
                 let fit_ms = t.elapsed().as_secs_f64() * 1e3;
                 drop(refit);
                 let w = worst_error(&p, 0.0, &f.model, &freqs).expect("exact model");

@@ -58,6 +58,9 @@ pub struct FitSettings {
     pub f_max: f64,
     /// Where the accuracy is checked up to [Hz].
     pub f_check: f64,
+    /// The band the transfer functions are held to [Hz] (the specification's 500 Hz; a fit from
+    /// the grid attempts is checked against the exact model up to here).
+    pub f_spec: f64,
     /// Largest step of the validation grid as a fraction of the frequency:
     /// 10^(1/per_decade) - 1.
     pub per_decade: usize,
@@ -76,6 +79,7 @@ impl Default for FitSettings {
             iterations: 4,
             f_max: 800.0,
             f_check: 600.0,
+            f_spec: 500.0,
             per_decade: 12,
             bound: 2e-3,
         }

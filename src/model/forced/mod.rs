@@ -93,14 +93,15 @@ impl ForcedResponse {
             // specification itself: its transfer functions against the exact model (which
             // also catches a modal form spoilt by a nearly defective pair); the first attempt's
             // fit (the defaults, half the random sets) only to its modal form.
-            if fit.attempts == 1 && !modal_form_holds(&realization, &model) {
+            if fit.attempts == 1 && !modal_form_holds(&realization, &model, set.f_check) {
                 return Err(Refusal::Retry(ModelError::FitFailed {
                     what: "diagonalisation (a nearly defective pair of modes)",
                 }));
             }
             if fit.attempts > 1 {
-                let worst = accuracy::worst_error(p, probe_xi, &model, &check_frequencies(p))
-                    .map_err(Refusal::Stop)?;
+                let worst =
+                    accuracy::worst_error(p, probe_xi, &model, &check_frequencies(p, set.f_spec))
+                        .map_err(Refusal::Stop)?;
                 if worst.ratio.is_nan() || worst.ratio > ACCEPTED_RATIO {
                     return Err(Refusal::Retry(ModelError::FitFailed {
                         what: "the check of its transfer functions against the exact model",
@@ -149,15 +150,16 @@ impl ForcedResponse {
 /// ([`accuracy::worst_error`]) accepted: half the specification's bar.
 const ACCEPTED_RATIO: f64 = 0.5;
 
-/// The frequencies [Hz] of that check: 120 log-spaced from 0.1 to 500 Hz, and 25 around the
-/// cut's branch point (spaced by a quarter of the cut's distance from the axis), where the
-/// transfers turn fastest.
-fn check_frequencies(p: &Params) -> Vec<f64> {
+/// The frequencies [Hz] of that check: 120 log-spaced from 0.1 Hz to `f_spec` (500 Hz), 12 more
+/// per doubling above 500 Hz, and 25 around the cut's branch point (spaced by a quarter of the
+/// cut's distance from the axis), where the transfers turn fastest.
+fn check_frequencies(p: &Params, f_spec: f64) -> Vec<f64> {
     let two_pi = 2.0 * std::f64::consts::PI;
     let beam = crate::model::beam::MovingBeam::new(p);
-    let mut f = accuracy::log_grid(0.1, 500.0, 120);
+    let extra = (12.0 * (f_spec / 500.0).log2()).ceil().max(0.0) as usize;
+    let mut f = accuracy::log_grid(0.1, f_spec, 120 + extra);
     f.extend(
-        continuum::around_branch_point(&beam, 12, two_pi * 0.1, two_pi * 500.0)
+        continuum::around_branch_point(&beam, 12, two_pi * 0.1, two_pi * f_spec)
             .into_iter()
             .map(|w| w / two_pi),
     );
@@ -173,8 +175,9 @@ const CHECKED_CONDITION: f64 = 1e6;
 /// go wrong: near the worst-conditioned mode, if that one's condition exceeds
 /// [`CHECKED_CONDITION`] (otherwise the modal form keeps ten digits and is not checked). Every
 /// transfer within a tenth of the specification's allowance: 0.1 % of its value or 0.01 % of
-/// its largest over 0.1-600 Hz (taken from the modal form, right away from that mode).
-fn modal_form_holds(r: &Realization, m: &ForcedModel) -> bool {
+/// its largest over 0.1 Hz to `f_check` (600 Hz; taken from the modal form, right away from
+/// that mode).
+fn modal_form_holds(r: &Realization, m: &ForcedModel, f_check: f64) -> bool {
     let (cond, mode) = m.worst_condition;
     if cond <= CHECKED_CONDITION {
         return true;
@@ -183,7 +186,7 @@ fn modal_form_holds(r: &Realization, m: &ForcedModel) -> bool {
     let f = mode.im.abs().max(mode.re.abs());
     let points = [0.9, 1.0, 1.1].map(|x| c(x * f));
     let dense: Vec<_> = points.iter().map(|s| r.transfer(*s)).collect();
-    let band: Vec<_> = accuracy::log_grid(0.1, 600.0, 60)
+    let band: Vec<_> = accuracy::log_grid(0.1, f_check, 60)
         .into_iter()
         .map(|f| c(2.0 * std::f64::consts::PI * f))
         .collect();
