@@ -117,10 +117,11 @@ proptest! {
     }
 }
 
-/// How often the forced response is refused over the same 300 sets: at most 1 % (measured: 1 of
-/// 300 here, 1 of 300 with examples/forced_worst.rs's generator; issue 8 asks for none).
+/// The same 300 sets: every one formed (issue 8 asks for none refused). Before the orthonormal
+/// basis of the beam block 1 of 300 was refused here (its modal form missed the transfers for
+/// every order that met the fit's bound, docs/forced.md).
 #[test]
-fn forced_response_is_formed_for_99_percent_of_the_documented_ranges() {
+fn forced_response_is_formed_for_every_one_of_the_300_sets() {
     let mut runner = proptest::test_runner::TestRunner::new(config());
     let strategy = params();
     let mut refused = 0;
@@ -134,7 +135,42 @@ fn forced_response_is_formed_for_99_percent_of_the_documented_ranges() {
         }
     }
     println!("refused {refused} of 300");
-    assert!(refused <= 3, "{refused} of 300 refused");
+    assert_eq!(refused, 0, "{refused} of 300 refused");
+}
+
+/// The hardest corner of the ranges found: a lightly damped foundation (track.k 0.3 times the
+/// default with rho, A 2 times and s 3 times: damping ratio 0.028) under an 18 m wheelbase at
+/// rest, where the phase of the wave between the wheels needs 52 pole pairs. Refused before the
+/// orthonormal basis (and with at most 48 pairs).
+#[test]
+fn lightly_damped_track_under_a_long_wheelbase_has_its_forced_response() {
+    let mut p = Params::default();
+    p.track.k *= 0.3;
+    p.track.rho *= 2.0;
+    p.track.area *= 2.0;
+    p.track.s *= 3.0;
+    p.vehicle.l1 *= 2.0;
+    p.vehicle.l2 *= 2.0;
+    p.v = 0.0;
+    let ratio = worst(&p)
+        .map_err(|e| format!("{e:?}"))
+        .expect("formed, within its bar");
+    assert!(ratio < 1.0);
+}
+
+/// An undamped foundation (track.k = 0, allowed below the critical speed) is refused by name:
+/// its receptance is infinite at the cut-on frequency on the imaginary axis.
+#[test]
+fn an_undamped_foundation_is_refused_by_name() {
+    let mut p = Params::default();
+    p.track.k = 0.0;
+    match ForcedResponse::new(&p, 0.0, false) {
+        Err(e @ ModelError::UndampedFoundation { .. }) => {
+            let m = e.to_string();
+            assert!(m.contains("track.k") && m.contains("Hz"), "{m}");
+        }
+        other => panic!("expected UndampedFoundation, got {:?}", other.map(|_| ())),
+    }
 }
 
 /// The reproducer of the issue that made the fit adaptive: a softer track (s = 2e7 N/m^2,

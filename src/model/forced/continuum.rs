@@ -75,7 +75,7 @@ impl Default for FitSettings {
             first_attempt: true,
             first_iterations: 3,
             pairs_step: 4,
-            max_pairs: 48,
+            max_pairs: 64,
             iterations: 4,
             f_max: 800.0,
             f_check: 600.0,

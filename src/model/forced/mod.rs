@@ -59,6 +59,12 @@ impl ForcedResponse {
         // band is extended past it and the search made again.
         let mut set = *settings;
         let two_pi = 2.0 * std::f64::consts::PI;
+        let cut = crate::model::beam::MovingBeam::new(p).cut();
+        if cut.re_max >= 0.0 {
+            return Err(ModelError::UndampedFoundation {
+                cut_on_hz: cut.gap.unwrap_or(0.0) / two_pi,
+            });
+        }
         loop {
             match Self::search(p, probe_xi, accept_growing, &set) {
                 Err(ModelError::UnstableRealization { w })

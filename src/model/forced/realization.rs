@@ -2,11 +2,13 @@
 //! the contact laws, and the beam's receptances under the wheels (and at the probe) replaced by
 //! their rational fit ([`super::fit`]).
 //!
-//! **Beam.** The fitted receptance G_ij(s) ~ B(L_i - L_j, s) = sum_k c_ijk phi_k(s) is realised
-//! with one copy of the pole block per wheel force F_j: x_b' = A_b x_b + B_b F, rail under wheel
-//! i y_i = C_b x_b (and the probe y_p = C_p x_b), so the rail responds to the contact forces'
+//! **Beam.** The fitted receptance G_ij(s) ~ B(L_i - L_j, s) = sum_k c_ijk phi_k(s) (phi_k the
+//! fit's orthonormal basis) is realised with one copy of the basis's state space per wheel force
+//! F_j ([`super::fit::orthonormal_realization`]): x_b' = A_b x_b + B_b F, rail under wheel i
+//! y_i = C_b x_b (and the probe y_p = C_p x_b), so the rail responds to the contact forces'
 //! history through states that step exactly like the vehicle's. x_b = 0 is the rail at rest in
-//! its static bowl.
+//! its static bowl. The contact spring puts s_H C_b into A: with the orthonormal basis its
+//! entries are of the size of the receptances, not of partial fractions' cancelling residues.
 //!
 //! **Vehicle and contact** (z down, e_i . q = z_0 - L_i psi - Z_i the suspension compression,
 //! S_i = s_i e_i . q + k_i e_i . q' the passive suspension force):
@@ -27,7 +29,7 @@
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64 as C64;
 
-use super::fit::{Pole, RationalFit};
+use super::fit::{orthonormal_realization, RationalFit};
 use super::{Input, INPUTS};
 use crate::model::params::Params;
 use crate::model::response::{Channel, CHANNELS};
@@ -70,27 +72,16 @@ impl Realization {
         let nk = beam.order();
         let nb = 2 * nk;
         let n = VEHICLE_STATES + nb;
-        // Beam blocks: A_b, B_b, and the coefficient rows.
+        // Beam blocks: A_b, B_b (the orthonormal basis's state space, one copy per wheel
+        // force), and the coefficient rows (the fit's coefficients through the basis's
+        // output map E).
+        let (ak, bk, ek) = orthonormal_realization(&beam.poles);
         let mut ab = DMatrix::<f64>::zeros(nb, nb);
         let mut bb = DMatrix::<f64>::zeros(nb, 2);
         for j in 0..2 {
-            let mut k = j * nk;
-            for pole in &beam.poles {
-                match *pole {
-                    Pole::Real(a) => {
-                        ab[(k, k)] = a;
-                        bb[(k, j)] = 1.0;
-                        k += 1;
-                    }
-                    Pole::Pair(a) => {
-                        ab[(k, k)] = a.re;
-                        ab[(k, k + 1)] = a.im;
-                        ab[(k + 1, k)] = -a.im;
-                        ab[(k + 1, k + 1)] = a.re;
-                        bb[(k, j)] = 2.0;
-                        k += 2;
-                    }
-                }
+            ab.view_mut((j * nk, j * nk), (nk, nk)).copy_from(&ak);
+            for r in 0..nk {
+                bb[(j * nk + r, j)] = bk[r];
             }
         }
         // Function index of G_ij: B(L_i - L_j).
@@ -103,14 +94,19 @@ impl Realization {
                 2
             }
         };
+        let row = |f: usize, k: usize| {
+            (0..nk)
+                .map(|m| beam.coefficients[f][m] * ek[(m, k)])
+                .sum::<f64>()
+        };
         let mut cb = DMatrix::<f64>::zeros(2, nb);
         let mut cp = DMatrix::<f64>::zeros(1, nb);
         for j in 0..2 {
             for k in 0..nk {
                 for i in 0..2 {
-                    cb[(i, j * nk + k)] = beam.coefficients[func(i, j)][k];
+                    cb[(i, j * nk + k)] = row(func(i, j), k);
                 }
-                cp[(0, j * nk + k)] = beam.coefficients[3 + j][k];
+                cp[(0, j * nk + k)] = row(3 + j, k);
             }
         }
         // Selection of the full state: q, q', x_b.
