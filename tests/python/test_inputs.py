@@ -192,3 +192,31 @@ def test_the_physical_release_matches_the_finite_element_solver(slave):
         for i in range(2):
             # The forced model's error (fitted continuum): 0.4 % of the 32 kN swing at most.
             assert abs(got[t][i] - ref[i]) < 150.0, (t, i, got[t][i], ref[i])
+
+
+def test_a_lightly_damped_track_under_a_long_wheelbase_takes_its_inputs(slave):
+    """The corner of the documented ranges whose inputs were refused before the fit's
+    orthonormal basis (docs/forced.md): track.k 0.3 times, rho and A 2 times and s 3 times the
+    defaults (foundation damping ratio 0.028) under l1 = l2 = 9 m, at rest. Initialisation
+    returns fmi2OK without a warning, and a constant 10 um dip under the leading wheel settles to
+    the static state worked out by hand: the contact and suspension forces as before (the
+    vertical and moment balances do not involve r), the leading wheelset r lower, the carbody's
+    centre r / 2 lower (its leading end r, its trailing end 0)."""
+    s = slave()
+    start = {"track.k": 0.3 * 6e4, "track.rho": 2 * 7850.0, "track.A": 2 * 0.015372,
+             "track.s": 3 * 7e7, "vehicle.l1": 9.0, "vehicle.l2": 9.0, "v": 0.0}
+    assert s.init(start) == OK, s.log
+    assert not any("not available" in str(m) for m in s.log), s.log
+    names = ["contact1.F", "contact2.F", "suspension1.F", "suspension2.F", "wheelset1.Z",
+             "wheelset2.Z", "carbody.z"]
+    before = dict(zip(names, s.get(names)))
+    r = 1e-5
+    assert s.set({"irregularity1.r": r}) == OK, s.log
+    for _ in range(600):
+        assert s.step(0.05) == OK, s.log
+    after = dict(zip(names, s.get(names)))
+    for name in ["contact1.F", "contact2.F", "suspension1.F", "suspension2.F"]:
+        assert abs(after[name] - before[name]) < 1e-6 * abs(before[name]), (name, after, before)
+    expect = {"wheelset1.Z": r, "wheelset2.Z": 0.0, "carbody.z": r / 2}
+    for name, dz in expect.items():
+        assert abs(after[name] - before[name] - dz) < 1e-4 * r, (name, after[name] - before[name])
