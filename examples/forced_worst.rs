@@ -70,16 +70,7 @@ fn settings() -> (FitSettings, f64) {
         .ok()
         .and_then(|b| b.parse::<f64>().ok())
     {
-        Some(band) => (
-            FitSettings {
-                f_spec: band,
-                f_check: 1.1 * band,
-                f_max: 1.3 * band,
-                max_pairs: 80,
-                ..FitSettings::default()
-            },
-            band,
-        ),
+        Some(band) => (FitSettings::for_band(band), band),
         None => (FitSettings::default(), 500.0),
     }
 }

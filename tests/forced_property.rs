@@ -7,6 +7,7 @@ use proptest::prelude::*;
 use proptest::strategy::ValueTree;
 use proptest::test_runner::RngSeed;
 use trackvehicle::model::forced::accuracy::{log_grid, worst_error};
+use trackvehicle::model::forced::continuum::FitSettings;
 use trackvehicle::model::forced::ForcedResponse;
 use trackvehicle::model::{ModelError, Params};
 
@@ -171,6 +172,34 @@ fn an_undamped_foundation_is_refused_by_name() {
         }
         other => panic!("expected UndampedFoundation, got {:?}", other.map(|_| ())),
     }
+}
+
+/// The 2 kHz band over 40 sets of the same ranges (another seed): every one formed with the
+/// settings for that band and within the bar to 2 kHz (measured over 100 sets with
+/// examples/forced_worst.rs: all formed, the worst 0.23 of the allowance, docs/forced.md).
+#[test]
+fn forced_response_to_2_khz_is_formed_and_within_its_bar_for_40_random_sets() {
+    let set = FitSettings::for_band(2000.0);
+    let mut runner = proptest::test_runner::TestRunner::new(ProptestConfig {
+        rng_seed: RngSeed::Fixed(20261220),
+        ..config()
+    });
+    let strategy = params();
+    let mut worst_seen: f64 = 0.0;
+    for k in 0..40 {
+        let p = strategy
+            .new_tree(&mut runner)
+            .expect("a parameter set")
+            .current();
+        let forced = ForcedResponse::with_settings(&p, 0.0, false, &set)
+            .unwrap_or_else(|e| panic!("set {k}: refused: {e}\n{p:?}"));
+        let w =
+            worst_error(&p, 0.0, &forced.model, &log_grid(0.1, 2000.0, 300)).expect("exact model");
+        println!("set {k}: {} pairs: {w}", forced.fit.fit.order() / 2);
+        assert!(w.ratio < 1.0, "set {k}: {w}\n{p:?}");
+        worst_seen = worst_seen.max(w.ratio);
+    }
+    println!("worst {worst_seen:.3} of the allowance");
 }
 
 /// The reproducer of the issue that made the fit adaptive: a softer track (s = 2e7 N/m^2,

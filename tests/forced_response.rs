@@ -4,6 +4,7 @@
 
 use num_complex::Complex64 as C64;
 use trackvehicle::model::forced::accuracy::{log_grid, worst_error, CHECKED};
+use trackvehicle::model::forced::continuum::FitSettings;
 use trackvehicle::model::forced::exact::ExactModel;
 use trackvehicle::model::forced::realization::PROBE;
 use trackvehicle::model::forced::{ForcedResponse, Input, INPUTS};
@@ -55,6 +56,40 @@ fn frequency_responses_match_the_exact_model_at_0_30_80_m_per_s_and_asymmetric()
         let (worst, at) = worst_frf_error(&p);
         println!("{label}: worst error / allowance {worst:.3e} ({at})");
         assert!(worst < 1.0, "{label}: {worst} at {at}");
+    }
+}
+
+/// The same bar to 2 kHz (the band the contact forces of short defects need) with the fit's
+/// settings for that band (docs/forced.md, "The 2 kHz band"): 20 pole pairs for the defaults.
+#[test]
+fn frequency_responses_to_2_khz_match_the_exact_model_with_the_settings_for_that_band() {
+    let set = FitSettings::for_band(2000.0);
+    for (label, p) in [
+        (
+            "v = 0",
+            Params {
+                v: 0.0,
+                ..Params::default()
+            },
+        ),
+        ("v = 30", Params::default()),
+        (
+            "v = 80",
+            Params {
+                v: 80.0,
+                ..Params::default()
+            },
+        ),
+        ("asymmetric", asymmetric()),
+    ] {
+        let forced = ForcedResponse::with_settings(&p, 0.0, false, &set).expect("forced model");
+        let worst =
+            worst_error(&p, 0.0, &forced.model, &log_grid(0.1, 2000.0, 400)).expect("exact");
+        println!(
+            "{label}: {} pairs, to 2 kHz {worst}",
+            forced.fit.fit.order() / 2
+        );
+        assert!(worst.ratio < 1.0, "{label}: {worst}");
     }
 }
 

@@ -86,6 +86,25 @@ impl Default for FitSettings {
     }
 }
 
+impl FitSettings {
+    /// The settings that hold the transfers to `f_spec` [Hz]: the defaults up to 500 Hz; above,
+    /// the fit validated to 1.1 f_spec, its grid to 1.3 f_spec, up to 80 pole pairs (the 2 kHz
+    /// band of docs/forced.md).
+    pub fn for_band(f_spec: f64) -> FitSettings {
+        let d = FitSettings::default();
+        if f_spec <= d.f_spec {
+            return d;
+        }
+        FitSettings {
+            f_spec,
+            f_check: 1.1 * f_spec,
+            f_max: 1.3 * f_spec,
+            max_pairs: 80,
+            ..d
+        }
+    }
+}
+
 /// The beam receptances under the wheels and at the probe, fitted.
 #[derive(Debug, Clone, PartialEq)]
 pub struct BeamFit {
