@@ -130,16 +130,10 @@ fn forced(c: &mut Criterion) {
         })
     });
     g.finish();
-    // The hardest corner found (tests/forced_property.rs): a lightly damped track under an
-    // 18 m wheelbase, 52 pole pairs; ten samples.
-    let mut corner = p;
-    corner.track.k *= 0.3;
-    corner.track.rho *= 2.0;
-    corner.track.area *= 2.0;
-    corner.track.s *= 3.0;
-    corner.vehicle.l1 *= 2.0;
-    corner.vehicle.l2 *= 2.0;
-    corner.v = 0.0;
+    // The hardest corner found (tests/forced_property.rs, examples/params): a lightly damped
+    // track under an 18 m wheelbase, 52 pole pairs; ten samples.
+    let corner =
+        Params::from_json(include_str!("../examples/params/lightly_damped_18m.json")).unwrap();
     let mut g = c.benchmark_group("forced_corner");
     g.sample_size(10);
     g.bench_function("start-up, lightly damped under an 18 m wheelbase", |b| {

@@ -141,18 +141,13 @@ fn forced_response_is_formed_for_every_one_of_the_300_sets() {
 
 /// The hardest corner of the ranges found: a lightly damped foundation (track.k 0.3 times the
 /// default with rho, A 2 times and s 3 times: damping ratio 0.028) under an 18 m wheelbase at
-/// rest, where the phase of the wave between the wheels needs 52 pole pairs. Refused before the
-/// orthonormal basis (and with at most 48 pairs).
+/// rest, where the phase of the wave between the wheels needs 52 pole pairs
+/// (examples/params/lightly_damped_18m.json). Refused before the orthonormal basis (and with at
+/// most 48 pairs).
 #[test]
 fn lightly_damped_track_under_a_long_wheelbase_has_its_forced_response() {
-    let mut p = Params::default();
-    p.track.k *= 0.3;
-    p.track.rho *= 2.0;
-    p.track.area *= 2.0;
-    p.track.s *= 3.0;
-    p.vehicle.l1 *= 2.0;
-    p.vehicle.l2 *= 2.0;
-    p.v = 0.0;
+    let p = Params::from_json(include_str!("../examples/params/lightly_damped_18m.json"))
+        .expect("parameters");
     let ratio = worst(&p)
         .map_err(|e| format!("{e:?}"))
         .expect("formed, within its bar");

@@ -25,6 +25,20 @@ fn asymmetric() -> Params {
     p
 }
 
+/// The defaults at 0, 30 and 80 m/s and the asymmetric vehicle.
+fn cases() -> [(&'static str, Params); 4] {
+    let at = |v: f64| Params {
+        v,
+        ..Params::default()
+    };
+    [
+        ("v = 0", at(0.0)),
+        ("v = 30", Params::default()),
+        ("v = 80", at(80.0)),
+        ("asymmetric", asymmetric()),
+    ]
+}
+
 /// Worst error / allowance over 0.1-500 Hz (accuracy.rs: allowance max(1 % abs(H_exact),
 /// 0.1 % of max_f abs(H_exact)), every input and every checked output, the probe included).
 fn worst_frf_error(p: &Params) -> (f64, String) {
@@ -35,24 +49,7 @@ fn worst_frf_error(p: &Params) -> (f64, String) {
 
 #[test]
 fn frequency_responses_match_the_exact_model_at_0_30_80_m_per_s_and_asymmetric() {
-    for (label, p) in [
-        (
-            "v = 0",
-            Params {
-                v: 0.0,
-                ..Params::default()
-            },
-        ),
-        ("v = 30", Params::default()),
-        (
-            "v = 80",
-            Params {
-                v: 80.0,
-                ..Params::default()
-            },
-        ),
-        ("asymmetric", asymmetric()),
-    ] {
+    for (label, p) in cases() {
         let (worst, at) = worst_frf_error(&p);
         println!("{label}: worst error / allowance {worst:.3e} ({at})");
         assert!(worst < 1.0, "{label}: {worst} at {at}");
@@ -64,24 +61,7 @@ fn frequency_responses_match_the_exact_model_at_0_30_80_m_per_s_and_asymmetric()
 #[test]
 fn frequency_responses_to_2_khz_match_the_exact_model_with_the_settings_for_that_band() {
     let set = FitSettings::for_band(2000.0);
-    for (label, p) in [
-        (
-            "v = 0",
-            Params {
-                v: 0.0,
-                ..Params::default()
-            },
-        ),
-        ("v = 30", Params::default()),
-        (
-            "v = 80",
-            Params {
-                v: 80.0,
-                ..Params::default()
-            },
-        ),
-        ("asymmetric", asymmetric()),
-    ] {
+    for (label, p) in cases() {
         let forced = ForcedResponse::with_settings(&p, 0.0, false, &set).expect("forced model");
         let worst =
             worst_error(&p, 0.0, &forced.model, &log_grid(0.1, 2000.0, 400)).expect("exact");
