@@ -9,6 +9,7 @@ use crate::fmu::{
     DocsInfo, FmiState, FmuError, FmuModel, LogSink, ModelInfo, StateError, StateReader,
     StateWriter, Status, Table, Value, LOG_WARNING,
 };
+use crate::model::forced::continuum::FitSettings;
 use crate::model::forced::realization::{OUTPUTS, PROBE};
 use crate::model::forced::stepper::ForcedState;
 use crate::model::forced::{ForcedResponse, INPUTS};
@@ -144,7 +145,9 @@ fn solve(setup: &Setup) -> Result<Solved, ModelError> {
     // The forced response does not depend on the free one: on a second thread while this one
     // solves the spectrum (start-up is the longer of the two instead of their sum), formed
     // accepting growing modes and checked against the spectrum once both are there.
-    let forced_response = || ForcedResponse::new(&setup.params, setup.probe_xi, true);
+    let band = FitSettings::for_band(setup.forced_band);
+    let forced_response =
+        || ForcedResponse::with_settings(&setup.params, setup.probe_xi, true, &band);
     let (response, forced) = std::thread::scope(|scope| {
         let worker = std::thread::Builder::new()
             .name("trackvehicle-forced".into())

@@ -37,6 +37,9 @@ pub struct Setup {
     /// The physical release: the rail at rest in its static bowl, not following the modes
     /// (docs/forced.md); false is the paper's problem.
     pub rail_static: bool,
+    /// The band the forced response's transfers are held to [Hz] (docs/forced.md, "The 2 kHz
+    /// band"): 500 to 2000.
+    pub forced_band: f64,
 }
 
 impl Default for Setup {
@@ -47,6 +50,7 @@ impl Default for Setup {
             probe_xi: 0.0,
             sensor_x: 50.0,
             rail_static: false,
+            forced_band: 500.0,
         }
     }
 }
@@ -108,6 +112,7 @@ pub const MODEL: Group = Group("model");
 pub const INITIAL: Group = Group("initial");
 pub const PROBE: Group = Group("probe");
 pub const SENSOR: Group = Group("sensor");
+pub const FORCED: Group = Group("forced");
 
 /// TrackVehicle's variable rows.
 pub type Variable = crate::fmu::Variable<Access>;
@@ -929,8 +934,19 @@ pub const INTEGERS: [Variable; 1] = [Variable {
     step: NONE,
 }];
 
+/// Parameters added after the inputs, so that earlier value references stay.
+pub const LATE_PARAMETERS: [Variable; 1] = [param!(
+    "forced.band",
+    "Hz",
+    None,
+    FORCED,
+    "band the forced response's transfers are held to (1 % of abs(H) or 0.1 % of its largest, from 0.1 Hz), 500 to 2000 Hz: 2000 for the contact forces of short defects, at about ten times the start-up and 50 instead of 28 modes with the defaults (docs/forced.md)",
+    |s| s.forced_band
+)];
+
 /// Number of Real variables.
-pub const REALS: usize = MAIN_ROWS.len() + MODE_ROWS.len() + INPUT_ROWS.len();
+pub const REALS: usize =
+    MAIN_ROWS.len() + MODE_ROWS.len() + INPUT_ROWS.len() + LATE_PARAMETERS.len();
 
 /// The table in ScalarVariable order: the Reals (parameters, v_critical, then the mode rows,
 /// then the outputs), then the Integers.
@@ -943,6 +959,7 @@ pub fn table() -> &'static Table<Access> {
                 .chain(MODE_ROWS.iter())
                 .chain(MAIN_ROWS[33..].iter())
                 .chain(INPUT_ROWS.iter())
+                .chain(LATE_PARAMETERS.iter())
                 .chain(INTEGERS.iter())
                 .chain(BOOLEANS.iter())
                 .copied()
@@ -990,6 +1007,13 @@ impl Setup {
                     allowed: "a finite number [m]".into(),
                 });
             }
+        }
+        if !(500.0..=2000.0).contains(&self.forced_band) {
+            return Err(crate::model::ModelError::InvalidParameter {
+                name: "forced.band",
+                value: self.forced_band,
+                allowed: "500 to 2000 [Hz]".into(),
+            });
         }
         Ok(())
     }

@@ -7,7 +7,7 @@ import ctypes
 import numpy as np
 import pytest
 
-from conftest import OK
+from conftest import OK, WARNING
 
 INPUTS = ["irregularity1.r", "irregularity2.r", "actuator1.F", "actuator2.F", "carbody.F",
           "carbody.M"]
@@ -220,3 +220,20 @@ def test_a_lightly_damped_track_under_a_long_wheelbase_takes_its_inputs(slave):
     expect = {"wheelset1.Z": r, "wheelset2.Z": 0.0, "carbody.z": r / 2}
     for name, dz in expect.items():
         assert abs(after[name] - before[name] - dz) < 1e-4 * r, (name, after[name] - before[name])
+
+
+def test_forced_band_2000_fits_the_continuum_for_2_khz_and_other_bands_are_refused(slave):
+    """forced.band (docs/forced.md, "The 2 kHz band"): at 2000 Hz the defaults' continuum is
+    fitted with 20 pole pairs instead of 12 (logModel), the inputs work, and a band outside
+    500-2000 Hz is refused at initialisation with the parameter named."""
+    s = slave()
+    s.fmu.setDebugLogging(True, ["logModel"])
+    assert s.init({"forced.band": 2000.0}) == OK, s.log
+    assert "fitted with 40 poles" in s.messages(category="logModel")[1], s.log
+    assert s.set({"irregularity1.r": 1e-5}) == OK
+    assert s.step(1e-3) == OK, s.log
+    assert all(np.isfinite(s.get(WATCH)))
+    for band in [499.0, 2001.0]:
+        bad = slave()
+        assert bad.init({"forced.band": band}, check=False) not in (OK, WARNING), band
+        assert any("forced.band" in str(m) for m in bad.log), (band, bad.log)
