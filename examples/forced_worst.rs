@@ -63,16 +63,14 @@ fn random(rng: &mut Rng) -> Params {
     p
 }
 
-/// The fit's settings and the checked band [Hz]: the defaults and 500 Hz, or those for the band
-/// in the environment's BAND.
+/// The fit's settings and the checked band [Hz]: those for the band in the environment's BAND,
+/// 500 Hz (the defaults) without it.
 fn settings() -> (FitSettings, f64) {
-    match std::env::var("BAND")
+    let band = std::env::var("BAND")
         .ok()
         .and_then(|b| b.parse::<f64>().ok())
-    {
-        Some(band) => (FitSettings::for_band(band), band),
-        None => (FitSettings::default(), 500.0),
-    }
+        .unwrap_or(500.0);
+    (FitSettings::for_band(band), band)
 }
 
 fn main() {

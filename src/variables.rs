@@ -949,7 +949,8 @@ pub const REALS: usize =
     MAIN_ROWS.len() + MODE_ROWS.len() + INPUT_ROWS.len() + LATE_PARAMETERS.len();
 
 /// The table in ScalarVariable order: the Reals (parameters, v_critical, then the mode rows,
-/// then the outputs), then the Integers.
+/// then the outputs, the inputs and the parameters added later), then the Integers and the
+/// Booleans.
 pub fn table() -> &'static Table<Access> {
     static TABLE: std::sync::OnceLock<Table<Access>> = std::sync::OnceLock::new();
     TABLE.get_or_init(|| {

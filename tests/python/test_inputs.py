@@ -3,11 +3,12 @@ steps, the static state under constant loads, directional derivatives against fi
 differences of the outputs, output derivatives against the outputs' own differences, and FMU
 states that carry the inputs and the forced response."""
 import ctypes
+import json
 
 import numpy as np
 import pytest
 
-from conftest import OK, WARNING
+from conftest import OK, REPO, WARNING
 
 INPUTS = ["irregularity1.r", "irregularity2.r", "actuator1.F", "actuator2.F", "carbody.F",
           "carbody.M"]
@@ -203,8 +204,11 @@ def test_a_lightly_damped_track_under_a_long_wheelbase_takes_its_inputs(slave):
     vertical and moment balances do not involve r), the leading wheelset r lower, the carbody's
     centre r / 2 lower (its leading end r, its trailing end 0)."""
     s = slave()
-    start = {"track.k": 0.3 * 6e4, "track.rho": 2 * 7850.0, "track.A": 2 * 0.015372,
-             "track.s": 3 * 7e7, "vehicle.l1": 9.0, "vehicle.l2": 9.0, "v": 0.0}
+    # examples/params/lightly_damped_18m.json (the Rust test's and the benchmark's), by FMU name.
+    corner = json.loads((REPO / "examples" / "params" / "lightly_damped_18m.json").read_text())
+    start = {f"{group}.{key}": value for group in ["track", "vehicle"]
+             for key, value in corner[group].items()}
+    start["v"] = corner["v"]
     assert s.init(start) == OK, s.log
     assert not any("not available" in str(m) for m in s.log), s.log
     names = ["contact1.F", "contact2.F", "suspension1.F", "suspension2.F", "wheelset1.Z",
