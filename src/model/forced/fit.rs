@@ -319,7 +319,7 @@ fn relocate(problem: &FitProblem<'_>, poles: &[Pole]) -> Result<Vec<Pole>, Model
 /// The coefficients of every function with the poles fixed: weighted least squares with
 /// f_c(0) imposed exactly. The constraint eliminates the coefficient with the largest
 /// phi_k(0).
-fn residues(problem: &FitProblem<'_>, poles: &[Pole]) -> Result<Vec<Vec<f64>>, ModelError> {
+pub fn residues(problem: &FitProblem<'_>, poles: &[Pole]) -> Result<Vec<Vec<f64>>, ModelError> {
     let n: usize = poles.iter().map(|p| p.size()).sum();
     let ns = problem.omega.len();
     let nc = problem.values.len();
