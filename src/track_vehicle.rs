@@ -207,6 +207,9 @@ pub struct TrackVehicle {
     solved: Option<Solved>,
     /// Why the model could not be solved, if it could not.
     unsolvable: Option<String>,
+    /// After fmi2ExitInitializationMode: the release has happened and an input set now acts
+    /// from the state's time on. Before it, an input set changes the release itself.
+    released: bool,
 }
 
 fn model_error(e: ModelError) -> FmuError {
@@ -324,7 +327,12 @@ impl TrackVehicle {
         };
         target(&mut self.inputs, &mut self.input_rates);
         if let Some(s) = self.solved.as_mut() {
-            if let Some(d) = s.drive.as_mut() {
+            if !self.released {
+                // Initialization Mode: the release is made again with the inputs as they are
+                // now, as fmi2ExitInitializationMode will make it (no impulse of the contact
+                // damper: the inputs are there from the start).
+                s.start_drive(self.inputs, self.input_rates);
+            } else if let Some(d) = s.drive.as_mut() {
                 target(&mut d.u, &mut d.u_dot);
             }
             s.outputs_fresh = false;
@@ -401,6 +409,7 @@ impl FmuModel for TrackVehicle {
             input_rates: [0.0; INPUTS],
             solved: None,
             unsolvable: None,
+            released: false,
         }
     }
 
@@ -412,6 +421,7 @@ impl FmuModel for TrackVehicle {
             s.start_drive(inputs, rates);
             status = s.watch_contacts(log);
         }
+        self.released = true;
         self.log_spectrum(log);
         let Some(solved) = &self.solved else {
             return Err(FmuError::Model("the model is not solved".into()));
@@ -530,7 +540,12 @@ impl FmuModel for TrackVehicle {
         for (o, a) in out.iter_mut().zip(rows) {
             *o = match a {
                 Access::RailStatic => self.setup.rail_static,
-                Access::Lost(i) => self.solved.as_ref().is_some_and(|s| s.lost[*i]),
+                // The sign of the contact force at the state's time (in Initialization Mode
+                // too, where no step has watched it yet).
+                Access::Lost(i) => self
+                    .solved
+                    .as_mut()
+                    .is_some_and(|s| s.contact_forces()[*i] < 0.0),
                 _ => false,
             };
         }
@@ -736,6 +751,7 @@ impl FmuModel for TrackVehicle {
                 Some(solved)
             }
         };
+        self.released = state.is_running();
         self.unsolvable = None;
         Ok(())
     }

@@ -246,6 +246,28 @@ const ON_MODEL: Dependencies = on(&[MODEL]);
 const ON_MODEL_INITIAL: Dependencies = on(&[MODEL, INITIAL]);
 const ON_MODEL_INITIAL_PROBE: Dependencies = on(&[MODEL, INITIAL, PROBE]);
 const ON_MODEL_INITIAL_SENSOR: Dependencies = on(&[MODEL, INITIAL, SENSOR]);
+/// At initialisation (ModelStructure/InitialUnknowns) the outputs depend on the model, the
+/// offsets and the inputs that reach them at the release: the release has no impulse (an
+/// irregularity present from the start is no jump, docs/fmu.md), so only the physical
+/// feed-through D_0 of `realization.rs` acts: the contact springs (irregularities to the
+/// contact forces and the wheelsets' accelerations) and the forces on the bodies (to their
+/// accelerations). Checked against the model by tests/initial_unknowns.rs.
+const fn on_model_initial_and(names: &'static [&'static str]) -> Dependencies {
+    Dependencies {
+        groups: &[MODEL, INITIAL],
+        names,
+        kind: None,
+    }
+}
+const INITIAL_BOUNCE: Dependencies =
+    on_model_initial_and(&["actuator1.F", "actuator2.F", "carbody.F"]);
+const INITIAL_PITCH: Dependencies =
+    on_model_initial_and(&["actuator1.F", "actuator2.F", "carbody.M"]);
+const INITIAL_R: Dependencies = on_model_initial_and(&["irregularity1.r", "irregularity2.r"]);
+const INITIAL_R_FA1: Dependencies =
+    on_model_initial_and(&["irregularity1.r", "irregularity2.r", "actuator1.F"]);
+const INITIAL_R_FA2: Dependencies =
+    on_model_initial_and(&["irregularity1.r", "irregularity2.r", "actuator2.F"]);
 /// No dependency on any input during stepping.
 const NONE: Dependencies = Dependencies::NONE;
 /// Direct feed-through of the inputs (ModelStructure/Outputs), checked against the forced
@@ -257,6 +279,13 @@ const ON_R: Dependencies = Dependencies::on(
     &["irregularity1.r", "irregularity2.r"],
     crate::fmu::DependencyKind::Fixed,
 );
+/// The contact-loss flags: a sign test of the contact force, which the irregularities feed
+/// through, but not linearly (no dependenciesKind: "dependent").
+const ON_R_SIGN: Dependencies = Dependencies {
+    groups: &[],
+    names: &["irregularity1.r", "irregularity2.r"],
+    kind: None,
+};
 const ON_BOUNCE_FORCES: Dependencies = Dependencies::on(
     &[
         "irregularity1.r",
@@ -314,6 +343,9 @@ macro_rules! channel {
         channel!($channel, $unit, $display, $desc, NONE)
     };
     ($channel:ident, $unit:literal, $display:expr, $desc:literal, $step:expr) => {
+        channel!($channel, $unit, $display, $desc, $step, ON_MODEL_INITIAL)
+    };
+    ($channel:ident, $unit:literal, $display:expr, $desc:literal, $step:expr, $initial:expr) => {
         Variable {
             name: Channel::$channel.name(),
             description: $desc,
@@ -324,7 +356,7 @@ macro_rules! channel {
             display_unit: $display,
             access: Access::Channel(Channel::$channel),
             group: None,
-            initial: ON_MODEL_INITIAL,
+            initial: $initial,
             step: $step,
         }
     };
@@ -652,8 +684,12 @@ const MAIN_ROWS: [Variable; 58] = [
     ),
     channel!(CarbodyZDot, "m/s", Some("mm/s"), "carbody velocity"),
     channel!(
-        CarbodyZDdot, "m/s2", None, "carbody acceleration",
-        ON_BOUNCE_FORCES
+        CarbodyZDdot,
+        "m/s2",
+        None,
+        "carbody acceleration",
+        ON_BOUNCE_FORCES,
+        INITIAL_BOUNCE
     ),
     channel!(
         CarbodyPsi,
@@ -667,7 +703,8 @@ const MAIN_ROWS: [Variable; 58] = [
         "rad/s2",
         Some("deg/s2"),
         "carbody pitch acceleration",
-        ON_PITCH_FORCES
+        ON_PITCH_FORCES,
+        INITIAL_PITCH
     ),
     channel!(
         CarbodyZ1,
@@ -699,7 +736,8 @@ const MAIN_ROWS: [Variable; 58] = [
         "m/s2",
         None,
         "leading wheelset acceleration",
-        ON_R_FA1
+        ON_R_FA1,
+        INITIAL_R_FA1
     ),
     channel!(
         Wheelset2Z,
@@ -719,7 +757,8 @@ const MAIN_ROWS: [Variable; 58] = [
         "m/s2",
         None,
         "trailing wheelset acceleration",
-        ON_R_FA2
+        ON_R_FA2,
+        INITIAL_R_FA2
     ),
     channel!(
         Suspension1F,
@@ -760,7 +799,8 @@ const MAIN_ROWS: [Variable; 58] = [
         "N",
         Some("kN"),
         "leading wheel-rail contact force (pressing the rail down)",
-        ON_R
+        ON_R,
+        INITIAL_R
     ),
     Variable {
         name: "contact2.x",
@@ -787,7 +827,8 @@ const MAIN_ROWS: [Variable; 58] = [
         "N",
         Some("kN"),
         "trailing wheel-rail contact force (pressing the rail down)",
-        ON_R
+        ON_R,
+        INITIAL_R
     ),
     Variable {
         name: "rail.z_probe",
@@ -901,8 +942,8 @@ pub const BOOLEANS: [Variable; 3] = [
         display_unit: None,
         access: Access::Lost(0),
         group: None,
-        initial: ON_MODEL_INITIAL,
-        step: ON_R,
+        initial: INITIAL_R,
+        step: ON_R_SIGN,
     },
     Variable {
         name: "contact2.lost",
@@ -914,8 +955,8 @@ pub const BOOLEANS: [Variable; 3] = [
         display_unit: None,
         access: Access::Lost(1),
         group: None,
-        initial: ON_MODEL_INITIAL,
-        step: ON_R,
+        initial: INITIAL_R,
+        step: ON_R_SIGN,
     },
 ];
 

@@ -90,3 +90,65 @@ fn the_catalogue_paths_are_the_models_own() {
         assert!(xml.contains(&format!("modelIdentifier=\"{}\"", e.identifier)));
     }
 }
+
+/// FMI 2.0 section 2.2.8: the linear dependency kinds (constant, fixed, tunable, discrete) say
+/// that the unknown is a linear function of the known; a Boolean or Integer unknown (a sign
+/// test, a count) cannot be, so its dependencies are "dependent", in every FMU's
+/// ModelStructure.
+#[test]
+fn boolean_and_integer_unknowns_declare_no_linear_dependency() {
+    use quick_xml::events::Event;
+    for e in trackvehicle::catalogue::ENTRIES {
+        let xml = (e.model_description)();
+        let mut reader = quick_xml::Reader::from_str(&xml);
+        // The type of each ScalarVariable, in index order.
+        let mut types: Vec<String> = Vec::new();
+        let mut in_variable = false;
+        let mut unknowns: Vec<(usize, String)> = Vec::new();
+        loop {
+            match reader.read_event().expect("well-formed XML") {
+                Event::Start(t) | Event::Empty(t) => {
+                    let name = String::from_utf8_lossy(t.name().as_ref()).into_owned();
+                    let attr = |key: &str| {
+                        t.attributes()
+                            .flatten()
+                            .find(|a| a.key.as_ref() == key.as_bytes())
+                            .map(|a| String::from_utf8_lossy(&a.value).into_owned())
+                    };
+                    match name.as_str() {
+                        "ScalarVariable" => in_variable = true,
+                        "Real" | "Integer" | "Boolean" | "String" | "Enumeration"
+                            if in_variable =>
+                        {
+                            types.push(name.clone());
+                            in_variable = false;
+                        }
+                        "Unknown" => {
+                            let index: usize =
+                                attr("index").expect("index").parse().expect("an integer");
+                            if let Some(kinds) = attr("dependenciesKind") {
+                                unknowns.push((index, kinds));
+                            }
+                        }
+                        _ => {}
+                    }
+                }
+                Event::Eof => break,
+                _ => {}
+            }
+        }
+        for (index, kinds) in unknowns {
+            let ty = &types[index - 1];
+            if ty == "Real" {
+                continue;
+            }
+            for k in kinds.split_whitespace() {
+                assert_eq!(
+                    k, "dependent",
+                    "{}: the {ty} unknown with index {index} declares dependenciesKind \"{k}\"",
+                    e.identifier
+                );
+            }
+        }
+    }
+}

@@ -1,0 +1,236 @@
+//! ModelStructure/InitialUnknowns against the models themselves (FMI 2.0 section 2.2.8): in
+//! Initialization Mode each parameter and input is perturbed in turn, and every initial unknown
+//! (output, calculated parameter) that moves must list it among its dependencies, for every FMU
+//! of the crate. Black-box: the models are read through the FmuModel calls the glue makes, the
+//! declarations are the tables' (what modelDescription.xml is generated from).
+
+use trackvehicle::companions::irregularity::TrackIrregularity;
+use trackvehicle::companions::skyhook::SkyhookController;
+use trackvehicle::fmu::{Causality, FmiState, FmuModel, ScalarType, Value, Variable};
+use trackvehicle::track_vehicle::TrackVehicle;
+
+const INIT: FmiState = FmiState::InitializationMode;
+
+/// Whether `row` depends on `known` at initialisation, as the table declares it.
+fn declared<A>(row: &Variable<A>, known: &Variable<A>) -> bool {
+    known.group.is_some_and(|g| row.initial.groups.contains(&g))
+        || row.initial.names.contains(&known.name)
+}
+
+/// Every initial unknown of a model, read in Initialization Mode (as f64; Booleans 0 or 1).
+fn unknowns<M: FmuModel>(m: &mut M) -> Vec<f64> {
+    M::table()
+        .rows()
+        .iter()
+        .filter(|v| {
+            matches!(
+                v.causality,
+                Causality::Output | Causality::CalculatedParameter
+            )
+        })
+        .map(|v| {
+            let rows = [v.access];
+            match v.ty {
+                ScalarType::Real => {
+                    let mut x = [0.0];
+                    m.get_real(INIT, &rows, &mut x).expect("readable");
+                    x[0]
+                }
+                ScalarType::Integer => {
+                    let mut x = [0];
+                    m.get_integer(INIT, &rows, &mut x).expect("readable");
+                    f64::from(x[0])
+                }
+                ScalarType::Boolean => {
+                    let mut x = [false];
+                    m.get_boolean(INIT, &rows, &mut x).expect("readable");
+                    f64::from(u8::from(x[0]))
+                }
+            }
+        })
+        .collect()
+}
+
+/// The known's start value changed a little: Reals by 1e-3 relative (1e-3 absolute from 0),
+/// inputs by a small physical amount, Integers by one, Booleans toggled.
+fn perturbed<M: FmuModel>(m: &mut M, known: &Variable<M::Access>) -> Value {
+    let rows = [known.access];
+    match known.ty {
+        ScalarType::Real => {
+            let mut x = [0.0];
+            m.get_real(INIT, &rows, &mut x).expect("readable");
+            let step = if x[0] == 0.0 { 1e-3 } else { 1e-3 * x[0] };
+            Value::Real(x[0] + step)
+        }
+        ScalarType::Integer => {
+            let mut x = [0];
+            m.get_integer(INIT, &rows, &mut x).expect("readable");
+            Value::Integer(x[0] + 1)
+        }
+        ScalarType::Boolean => {
+            let mut x = [false];
+            m.get_boolean(INIT, &rows, &mut x).expect("readable");
+            Value::Boolean(!x[0])
+        }
+    }
+}
+
+/// The undeclared dependencies found: (unknown, known) names with the values before and
+/// after. An unknown moves with a known if its change exceeds 1e-9 of its value and 1e-9 of its
+/// largest change over all the knowns (rounding: the forced part's modal sum reproduces the
+/// physical release to a few ulps of its terms, which the damper's impulse B_1 u makes large
+/// next to a velocity that is zero).
+fn undeclared<M: FmuModel>() -> Vec<(String, String)> {
+    let rows = M::table().rows();
+    let targets: Vec<&Variable<M::Access>> = rows
+        .iter()
+        .filter(|v| {
+            matches!(
+                v.causality,
+                Causality::Output | Causality::CalculatedParameter
+            )
+        })
+        .collect();
+    let base = unknowns(&mut M::new());
+    let knowns: Vec<&Variable<M::Access>> = rows
+        .iter()
+        .filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input))
+        .collect();
+    let moved: Vec<Vec<f64>> = knowns
+        .iter()
+        .map(|known| {
+            let mut m = M::new();
+            let value = perturbed(&mut m, known);
+            m.set(&known.access, value);
+            unknowns(&mut m)
+        })
+        .collect();
+    let largest: Vec<f64> = (0..targets.len())
+        .map(|t| {
+            moved
+                .iter()
+                .map(|now| (now[t] - base[t]).abs())
+                .fold(0.0, f64::max)
+        })
+        .collect();
+    let mut found = Vec::new();
+    for (known, now) in knowns.iter().zip(&moved) {
+        for (t, target) in targets.iter().enumerate() {
+            let (a, b) = (base[t], now[t]);
+            let change = (b - a).abs();
+            let moves = change > 1e-9 * a.abs().max(b.abs()) && change > 1e-9 * largest[t];
+            if moves && !declared(target, known) {
+                found.push((
+                    target.name.to_string(),
+                    format!("{} ({a:e} -> {b:e})", known.name),
+                ));
+            }
+        }
+    }
+    found
+}
+
+fn check<M: FmuModel>() {
+    let found = undeclared::<M>();
+    assert!(
+        found.is_empty(),
+        "{}: initial unknowns that move with a known they do not declare: {found:?}",
+        M::INFO.identifier
+    );
+}
+
+#[test]
+fn track_vehicle_initial_unknowns_declare_every_known_they_move_with() {
+    check::<TrackVehicle>();
+}
+
+#[test]
+fn track_irregularity_initial_unknowns_declare_every_known_they_move_with() {
+    check::<TrackIrregularity>();
+}
+
+#[test]
+fn skyhook_controller_initial_unknowns_declare_every_known_they_move_with() {
+    check::<SkyhookController>();
+}
+
+struct Quiet;
+
+impl trackvehicle::fmu::LogSink for Quiet {
+    fn is_on(&self, _category: usize) -> bool {
+        false
+    }
+    fn log(&self, _warning: bool, _category: usize, _message: &str) {}
+}
+
+/// Every Real output of TrackVehicle in `state`.
+fn real_outputs(m: &mut TrackVehicle, state: FmiState) -> Vec<(&'static str, f64)> {
+    TrackVehicle::table()
+        .rows()
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.ty == ScalarType::Real)
+        .map(|v| {
+            let mut x = [0.0];
+            m.get_real(state, &[v.access], &mut x).expect("readable");
+            (v.name, x[0])
+        })
+        .collect()
+}
+
+/// Outputs read in Initialization Mode, then an input set, then read again: they are what the
+/// same t = 0 gives after fmi2ExitInitializationMode (the inputs act from the release, with no
+/// impulse of the contact damper: no wheelset velocity), and contact1.lost follows the sign of
+/// the contact force there too.
+#[test]
+fn outputs_read_in_initialization_mode_follow_an_input_set_there() {
+    for rail_static in [false, true] {
+        let name = |v: &str| {
+            TrackVehicle::table()
+                .rows()
+                .iter()
+                .find(|r| r.name == v)
+                .expect("a variable")
+                .access
+        };
+        let mut m = TrackVehicle::new();
+        m.set(&name("initial.rail_static"), Value::Boolean(rail_static));
+        let before = real_outputs(&mut m, INIT);
+        m.set(&name("irregularity1.r"), Value::Real(1e-3));
+        m.set(&name("carbody.F"), Value::Real(1e4));
+        let during = real_outputs(&mut m, INIT);
+        let mut lost = [false];
+        m.get_boolean(INIT, &[name("contact1.lost")], &mut lost)
+            .expect("readable");
+        m.exit_initialization(&Quiet).expect("initialised");
+        let after = real_outputs(&mut m, FmiState::StepComplete);
+        let mut lost_after = [false];
+        m.get_boolean(
+            FmiState::StepComplete,
+            &[name("contact1.lost")],
+            &mut lost_after,
+        )
+        .expect("readable");
+        for ((n, d), (_, a)) in during.iter().zip(&after) {
+            let scale = before
+                .iter()
+                .find(|(b, _)| b == n)
+                .map_or(0.0, |(_, b)| b.abs())
+                .max(a.abs());
+            assert!(
+                (d - a).abs() <= 1e-12 * scale + 1e-15,
+                "rail_static {rail_static}: {n} reads {d:e} in Initialization Mode, {a:e} after"
+            );
+        }
+        for v in ["wheelset1.Z_dot", "wheelset2.Z_dot", "carbody.z_dot"] {
+            let (_, x) = during.iter().find(|(n, _)| *n == v).expect("an output");
+            assert!(
+                x.abs() < 1e-12,
+                "rail_static {rail_static}: {v} = {x:e} at the release"
+            );
+        }
+        assert!(
+            lost[0] && lost_after[0],
+            "contact1.F < 0 at the release: lost"
+        );
+    }
+}
