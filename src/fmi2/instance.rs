@@ -125,6 +125,15 @@ pub fn log_refusal<M: FmuModel>(name: &str, callbacks: &Callbacks, message: &str
     sink.emit(fmi2Status_fmi2Error, LOG_ERROR, message);
 }
 
+/// The largest communication step [s] fmi2DoStep takes: a little over a day of simulated time,
+/// far beyond any passage, and well inside what the exact time (a double-double sum of the steps)
+/// and the modal factors e^(w h) represent.
+pub const MAX_STEP: f64 = 1e5;
+
+/// How far currentCommunicationPoint may be from the instance's time, relative to the time (a
+/// master that sums its steps carries their rounding).
+pub const COMMUNICATION_POINT_TOLERANCE: f64 = 1e-9;
+
 pub struct Instance<M: FmuModel> {
     name: CString,
     callbacks: Callbacks,
@@ -464,14 +473,20 @@ impl<M: FmuModel> Instance<M> {
                 "fmi2DoStep: communicationStepSize = {h}; allowed is a finite number > 0"
             )));
         }
+        if h > MAX_STEP {
+            return Err(Failure(format!(
+                "fmi2DoStep: communicationStepSize = {h} s; allowed is at most {MAX_STEP:e} s (several \
+                 steps for a longer time)"
+            )));
+        }
         let now = self.time();
-        // Relative to the time (a master that sums its steps carries their rounding), but never
-        // more than half a step.
-        let tolerance = (1e-9 * now.abs().max(h)).min(0.5 * h) + 1e-15;
+        // Relative to the time (a master that sums its steps carries their rounding), never to
+        // the step, and never more than half a step.
+        let tolerance = (COMMUNICATION_POINT_TOLERANCE * now.abs() + 1e-15).min(0.5 * h);
         if !communication_point.is_finite() || (communication_point - now).abs() > tolerance {
             return Err(Failure(format!(
                 "fmi2DoStep: currentCommunicationPoint = {communication_point} s but the FMU is at \
-                 t = {now} s (relative tolerance 1e-9)"
+                 t = {now} s (relative tolerance {COMMUNICATION_POINT_TOLERANCE:e})"
             )));
         }
         if let Some(stop) = self.stop_time {

@@ -332,3 +332,34 @@ fn every_model_starts_its_log_categories_with_the_glues_three() {
     check::<TrackIrregularity>();
     check::<SkyhookController>();
 }
+
+/// The communication point is held to the instance's time relative to the time, not to the
+/// step: a huge step does not widen it (ccp = 0 with h = 1e300 at t = 0.001 was accepted, and
+/// ccp = 0.5 with h = 1e9 at t = 0); a step beyond MAX_STEP is refused; the state is untouched.
+#[test]
+fn the_communication_point_tolerance_does_not_grow_with_the_step() {
+    use super::instance::MAX_STEP;
+    let mut i = running::<TrackVehicle>();
+    i.do_step(0.0, 1e-3).unwrap();
+    let x = get_real(&mut i, "carbody.z");
+    for (point, h) in [(0.0, 1e300), (0.0, 1e3), (0.0005, 1e-3), (0.0011, 1e-3)] {
+        let m = message(i.do_step(point, h));
+        assert!(
+            m.contains("currentCommunicationPoint") || m.contains("communicationStepSize"),
+            "{point} {h}: {m}"
+        );
+    }
+    let m = message(i.do_step(0.001, 2.0 * MAX_STEP));
+    assert!(
+        m.contains("at most") && m.contains("communicationStepSize"),
+        "{m}"
+    );
+    assert_eq!(i.time(), 1e-3);
+    assert_eq!(get_real(&mut i, "carbody.z"), x);
+    // Within rounding of the time: accepted.
+    i.do_step(1e-3 * (1.0 + 1e-13), 1e-3).unwrap();
+    let mut j = running::<TrackVehicle>();
+    assert!(message(j.do_step(0.5, 1e9)).contains("communicationStepSize"));
+    assert!(message(j.do_step(0.5, 1e3)).contains("currentCommunicationPoint"));
+    j.do_step(0.0, MAX_STEP).unwrap();
+}
