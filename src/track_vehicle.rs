@@ -485,8 +485,18 @@ impl FmuModel for TrackVehicle {
                 "fmi2DoStep: the model is not solved".into(),
             ));
         };
+        // Atomic: both parts are checked (and their factors formed) before either moves, so a
+        // step that cannot be completed leaves the state as it was.
+        let step_failed = |e: ModelError| match e {
+            ModelError::Overflow { .. } | ModelError::ForcedOverflow { .. } => {
+                FmuError::StepFailed(e.to_string())
+            }
+            e => model_error(e),
+        };
+        solved.modal.check_step(h).map_err(step_failed)?;
         if let (Ok(f), Some(d)) = (&solved.forced, solved.drive.as_mut()) {
             if !d.is_quiet() {
+                f.model.check_step(d, h).map_err(step_failed)?;
                 f.model.step(d, h);
             }
         } else if self
@@ -500,7 +510,8 @@ impl FmuModel for TrackVehicle {
                 "fmi2DoStep: the inputs are not zero but the forced response is not available: {why}"
             )));
         }
-        solved.modal.step(h).map_err(model_error)?;
+        // (Checked above: it cannot fail now.)
+        solved.modal.step(h).map_err(step_failed)?;
         solved.outputs_fresh = false;
         Ok(solved.watch_contacts(log))
     }

@@ -317,3 +317,58 @@ fn instances_on_threads_are_independent() {
         assert!((x - (20.0 + 10.0 * k as f64)).abs() < 1e-9, "{k}: {x}");
     }
 }
+
+/// Through the exports: a step that overflows returns fmi2Discard (not fmi2Error: the instance
+/// is not broken), fmi2GetRealStatus(fmi2LastSuccessfulTime) is the time before it,
+/// fmi2GetBooleanStatus(fmi2Terminated) true, fmi2DoStep is then an illegal call, and
+/// fmi2SetFMUstate back to an earlier state goes on stepping.
+#[test]
+fn an_overflowing_step_is_discarded_with_the_status_functions_answering() {
+    use fmi_sys::fmi2::{
+        fmi2StatusKind_fmi2LastSuccessfulTime, fmi2StatusKind_fmi2Terminated,
+        fmi2Status_fmi2Discard as DISCARD,
+    };
+    let cb = callbacks();
+    let c = instantiate(&cb);
+    // SAFETY: a live instance, valid pointers for the outputs.
+    unsafe {
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(set(c, "v", 1000.0), OK);
+        assert_eq!(set(c, "initial.z1", 0.01), OK);
+        assert_eq!(fmi2EnterInitializationMode(c), OK);
+        assert!(fmi2ExitInitializationMode(c) <= WARNING);
+        assert_eq!(fmi2DoStep(c, 0.0, 0.5, 1), OK);
+        let mut state: fmi2FMUstate = null_mut();
+        assert_eq!(fmi2GetFMUstate(c, &mut state), OK);
+        let z = get(c, "carbody.z");
+        assert_eq!(fmi2DoStep(c, 0.5, 30.0, 1), DISCARD);
+        let mut last = f64::NAN;
+        assert_eq!(
+            fmi2GetRealStatus(c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut last),
+            OK
+        );
+        assert_eq!(last, 0.5);
+        let mut terminated = 0;
+        assert_eq!(
+            fmi2GetBooleanStatus(c, fmi2StatusKind_fmi2Terminated, &mut terminated),
+            OK
+        );
+        assert_eq!(terminated, 1);
+        assert_eq!(get(c, "carbody.z"), z);
+        assert_eq!(fmi2SetFMUstate(c, state), OK);
+        assert_eq!(
+            fmi2GetBooleanStatus(c, fmi2StatusKind_fmi2Terminated, &mut terminated),
+            OK
+        );
+        assert_eq!(terminated, 0);
+        assert_eq!(fmi2DoStep(c, 0.5, 1e-3, 1), OK);
+        assert_eq!(fmi2DoStep(c, 0.501, 30.0, 1), DISCARD);
+        assert_eq!(
+            fmi2DoStep(c, 0.501, 1e-3, 1),
+            ERROR,
+            "no step in StepFailed"
+        );
+        assert_eq!(fmi2FreeFMUstate(c, &mut state), OK);
+        fmi2FreeInstance(c);
+    }
+}

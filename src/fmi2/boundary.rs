@@ -167,6 +167,18 @@ pub fn with_instance<M: FmuModel>(
     }
 }
 
+/// A function no state allows (`Func::never_why`): refused as an illegal call sequence, with
+/// the reason, whatever the state; nothing else runs.
+pub fn refuse_everywhere<M: FmuModel>(c: fmi2Component, name: &str, func: Func) -> fmi2Status {
+    debug_assert!(func.never_why().is_some());
+    // SAFETY: see `instance`; the reference lives only for this call.
+    let Some(inst) = (unsafe { instance::<M>(c) }) else {
+        return fmi2Status_fmi2Error;
+    };
+    let failure = inst.illegal_call(name, func);
+    fail(inst, failure)
+}
+
 /// Logs the failure, puts the instance in the Error state, returns fmi2Error.
 fn fail<M: FmuModel>(inst: &mut Instance<M>, failure: Failure) -> fmi2Status {
     inst.log_error(&failure.0);

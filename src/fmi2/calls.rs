@@ -16,17 +16,13 @@ use std::ffi::c_char;
 
 use super::bindings::*;
 use super::boundary::{
-    c_str, free_instance, free_state, overwrite_state, register_instance, register_state, slice,
-    slice_mut, state_ref, with_instance,
+    c_str, free_instance, free_state, overwrite_state, refuse_everywhere, register_instance,
+    register_state, slice, slice_mut, state_ref, with_instance,
 };
 use super::instance::{log_refusal, Callbacks, Failure, Instance, Success};
 use super::snapshot::Snapshot;
 use super::state::Func;
-use crate::fmu::{FmuModel, Value};
-
-fn unsupported(name: &str, why: &str) -> Result<Success, Failure> {
-    Err(Failure(format!("{name} is not supported: {why}")))
-}
+use crate::fmu::{FmiState, FmuModel, Value};
 
 pub fn get_types_platform() -> *const c_char {
     fmi2TypesPlatform.as_ptr() as *const c_char
@@ -547,13 +543,11 @@ pub fn do_step<M: FmuModel>(
     })
 }
 
+/// fmi2CancelStep is for a step in progress (stepInProgress, after fmi2DoStep returned
+/// fmi2Pending); fmi2DoStep is synchronous, so no state allows it (`Func::CancelStep`) and the
+/// state machine refuses every call with the reason.
 pub fn cancel_step<M: FmuModel>(c: fmi2Component) -> fmi2Status {
-    with_instance::<M>(c, "fmi2CancelStep", Func::CancelStep, |_| {
-        unsupported(
-            "fmi2CancelStep",
-            "fmi2DoStep is synchronous (canRunAsynchronuously = false)",
-        )
-    })
+    refuse_everywhere::<M>(c, "fmi2CancelStep", Func::CancelStep)
 }
 
 /// The names of the valid fmi2StatusKind values (FMI 2.0, 4.2.3), or an error for others.
@@ -641,8 +635,10 @@ pub unsafe fn get_boolean_status<M: FmuModel>(
                 "fmi2GetBooleanStatus: {kind} is not a Boolean status"
             ));
         }
-        // SAFETY: non-null, the master's variable. The slave never asks to terminate.
-        unsafe { *value = 0 };
+        // SAFETY: non-null, the master's variable. After a step that could not be completed
+        // (StepFailed: the response leaves the floating-point range) the slave cannot go on
+        // past fmi2LastSuccessfulTime and asks to terminate; otherwise it never does.
+        unsafe { *value = fmi2Boolean::from(inst.state == FmiState::StepFailed) };
         Ok(Success::Ok)
     })
 }

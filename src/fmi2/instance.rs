@@ -503,7 +503,18 @@ impl<M: FmuModel> Instance<M> {
             debug: &self.debug,
             categories: M::INFO.log_categories,
         };
-        let status = self.model.do_step(h, &sink)?;
+        let status = match self.model.do_step(h, &sink) {
+            Ok(status) => status,
+            Err(FmuError::StepFailed(why)) => {
+                // FMI 2.0, 4.2.3: fmi2Discard, the slave in StepFailed; the state is the one
+                // before the step.
+                self.state = FmiState::StepFailed;
+                return self.discard(&format!(
+                    "fmi2DoStep: the step from t = {now} s by h = {h} s cannot be completed: {why}"
+                ));
+            }
+            Err(e) => return Err(e.into()),
+        };
         if self.debug.get(LOG_ALL) == Some(&true) {
             self.sink().emit(
                 fmi2Status_fmi2OK,

@@ -85,6 +85,18 @@ impl Func {
         self.allowed() & state.bit() != 0
     }
 
+    /// Why a function no state allows is never callable, for the error message.
+    pub fn never_why(self) -> Option<&'static str> {
+        match self {
+            Func::CancelStep => Some(
+                "it cancels a step in progress (after fmi2DoStep returned fmi2Pending), and \
+                 fmi2DoStep is synchronous (canRunAsynchronuously = false): no step is ever in \
+                 progress",
+            ),
+            _ => None,
+        }
+    }
+
     /// The states in which it may be called, for the error message.
     pub fn allowed_names(self) -> String {
         let names: Vec<&str> = FmiState::ALL
@@ -93,7 +105,10 @@ impl Func {
             .map(FmiState::name)
             .collect();
         if names.is_empty() {
-            "no state (not supported)".into()
+            match self.never_why() {
+                Some(why) => format!("no state: {why}"),
+                None => "no state (not supported)".into(),
+            }
         } else {
             names.join(", ")
         }
@@ -114,6 +129,13 @@ mod tests {
         assert!(Func::Reset.allowed_in(Error) && Func::SetFmuState.allowed_in(Error));
         assert!(!Func::Terminate.allowed_in(Instantiated));
         assert!(!Func::ExitInitializationMode.allowed_in(StepComplete));
-        assert_eq!(Func::CancelStep.allowed_names(), "no state (not supported)");
+        assert!(Func::CancelStep
+            .allowed_names()
+            .starts_with("no state: it cancels a step in progress"));
+        // Every function but fmi2CancelStep is allowed somewhere, and only it says why not.
+        for s in FmiState::ALL {
+            assert!(!Func::CancelStep.allowed_in(s));
+        }
+        assert!(Func::Terminate.never_why().is_none());
     }
 }

@@ -363,3 +363,53 @@ fn the_communication_point_tolerance_does_not_grow_with_the_step() {
     assert!(message(j.do_step(0.5, 1e3)).contains("currentCommunicationPoint"));
     j.do_step(0.0, MAX_STEP).unwrap();
 }
+
+/// A step whose response leaves the floating-point range (the unstable vehicle at v = 1000 m/s
+/// grows like e^{35 t}) is fmi2Discard: the instance in StepFailed at the time before the step,
+/// both parts of the state (free and forced) as they were, the status functions answering, and
+/// fmi2SetFMUstate back to an earlier state makes it usable again.
+#[test]
+fn a_step_that_overflows_is_discarded_and_leaves_the_state_whole() {
+    let mut i = instance::<TrackVehicle>();
+    set_reals(&mut i, &[("v", 1000.0), ("initial.z1", 0.01)]).unwrap();
+    i.setup_experiment(0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    i.do_step(0.0, 0.1).unwrap();
+    // The forced part moving too: a dip under the leading wheel.
+    set_reals(&mut i, &[("irregularity1.r", 1e-3)]).unwrap();
+    i.do_step(0.1, 0.1).unwrap();
+    let earlier = i.snapshot().unwrap();
+    let names = ["carbody.z", "wheelset1.Z", "contact1.F", "rail.z_probe"];
+    let before: Vec<f64> = names.iter().map(|n| get_real(&mut i, n)).collect();
+    assert!(matches!(i.do_step(0.2, 30.0), Ok(Success::Discard)));
+    assert_eq!(i.state, FmiState::StepFailed);
+    assert_eq!(i.time(), 0.2);
+    let after: Vec<f64> = names.iter().map(|n| get_real(&mut i, n)).collect();
+    assert_eq!(before, after, "the state moved in a discarded step");
+    // StepFailed: no further step; values and state functions answer.
+    use super::state::Func;
+    assert!(!Func::DoStep.allowed_in(i.state) && !Func::SetReal.allowed_in(i.state));
+    assert!(Func::GetStatus.allowed_in(i.state) && Func::SetFmuState.allowed_in(i.state));
+    i.restore(&earlier).unwrap();
+    assert_eq!(i.state, FmiState::StepComplete);
+    i.do_step(0.2, 1e-3).unwrap();
+    assert!(get_real(&mut i, "carbody.z").is_finite());
+}
+
+/// The forced part alone can overflow (a growing mode driven by an input while the free
+/// response is at rest): refused the same way, before either part moves.
+#[test]
+fn the_forced_part_has_the_overflow_guard_of_the_free_part() {
+    let mut i = instance::<TrackVehicle>();
+    set_reals(&mut i, &[("v", 1000.0)]).unwrap();
+    i.setup_experiment(0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
+    i.exit_initialization_mode().unwrap();
+    set_reals(&mut i, &[("carbody.F", 1e4)]).unwrap();
+    i.do_step(0.0, 0.1).unwrap();
+    let z = get_real(&mut i, "carbody.z");
+    assert!(matches!(i.do_step(0.1, 30.0), Ok(Success::Discard)));
+    assert_eq!(i.state, FmiState::StepFailed);
+    assert_eq!(get_real(&mut i, "carbody.z"), z);
+}

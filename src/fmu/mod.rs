@@ -101,6 +101,11 @@ pub enum FmuError {
     /// Anything else the model refuses, with its own message.
     #[error("{0}")]
     Model(String),
+    /// fmi2DoStep cannot complete the step (a response beyond the floating-point range): the
+    /// model's state is the one before the step. The glue returns fmi2Discard and enters
+    /// StepFailed, where fmi2GetRealStatus(fmi2LastSuccessfulTime) is that state's time.
+    #[error("{0}")]
+    StepFailed(String),
 }
 
 /// Where a model logs: the master's logger, for the categories of [`ModelInfo::log_categories`].

@@ -58,6 +58,12 @@ pub enum ModelError {
          (a growing mode, Re w = {growth} 1/s); the state is left at the start of the step"
     )]
     Overflow { t: f64, growth: f64 },
+    /// The forced response would leave the floating-point range in a step.
+    #[error(
+        "the forced response grows beyond the floating-point range in this step (mode \
+         lambda = {lambda} 1/s); the state is left at the start of the step"
+    )]
+    ForcedOverflow { lambda: Complex64 },
     /// A time step that is not a finite positive number.
     #[error("invalid step size h = {h}: allowed is a finite number > 0")]
     InvalidStep { h: f64 },

@@ -316,6 +316,20 @@ impl ModalState {
     /// amplitude is zero stays zero, however large its factor; a step whose result would not be
     /// finite (a growing mode over a long time) is refused and leaves the state unchanged.
     pub fn step(&mut self, h: f64) -> Result<(), ModelError> {
+        self.check_step(h)?;
+        advance_modes(
+            &mut self.q[..self.n],
+            &mut self.q64[..self.n],
+            &self.cache[..self.n],
+        );
+        self.time = self.time + Dd::new(h);
+        Ok(())
+    }
+
+    /// Whether a step by h can be taken ([`ModalState::step`]'s refusals), the factors e^{w h}
+    /// formed for it; the state itself is not changed (so that a step of several parts can be
+    /// checked before any part is committed).
+    pub fn check_step(&mut self, h: f64) -> Result<(), ModelError> {
         if !(h.is_finite() && h > 0.0) {
             return Err(ModelError::InvalidStep { h });
         }
@@ -353,12 +367,6 @@ impl ModalState {
                 });
             }
         }
-        advance_modes(
-            &mut self.q[..self.n],
-            &mut self.q64[..self.n],
-            &self.cache[..self.n],
-        );
-        self.time = self.time + Dd::new(h);
         Ok(())
     }
 

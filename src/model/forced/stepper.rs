@@ -63,6 +63,8 @@ pub struct ForcedModel {
     pub worst_condition: (f64, C64),
     /// V^{-1} rows of the representatives (to project a physical state).
     v_inv: DMatrix<C64>,
+    /// Whether a mode grows (Re lambda > 0: only with `accept_growing`).
+    growing: bool,
 }
 
 /// The forced part of the state: the modal amplitudes, the inputs (value and rate at the
@@ -347,6 +349,7 @@ impl ForcedModel {
                 .collect(),
         };
         Ok(ForcedModel {
+            growing: reps.iter().any(|l| l.re > 0.0),
             lambda: reps,
             weight,
             beta,
@@ -399,9 +402,39 @@ impl ForcedModel {
         s
     }
 
-    /// Advances by h with the inputs linear over the step (u, u_dot of the state); the inputs
-    /// end at u + h u_dot.
-    pub fn step(&self, s: &mut ForcedState, h: f64) {
+    /// Whether a step by h keeps every amplitude within the floating-point range (bounded by
+    /// |e^{lambda h}| |zeta| + |h phi_1| |beta . u| + |h^2 phi_2| |beta . u'| below 1e300), the
+    /// factors formed for it; the state's amplitudes are not changed. Checked mode by mode only
+    /// where a mode grows or an input is huge: otherwise every factor has modulus at most one
+    /// and the amplitudes stay of the inputs' size.
+    pub fn check_step(&self, s: &mut ForcedState, h: f64) -> Result<(), ModelError> {
+        self.prepare(s, h);
+        let huge = s.u.iter().chain(&s.u_dot).any(|x| x.abs() > 1e100);
+        if !self.growing && !huge {
+            return Ok(());
+        }
+        let Some(f) = s.factors.as_ref() else {
+            unreachable!("the factors were just formed")
+        };
+        for k in 0..s.n {
+            let [e, f1, f2] = f.get(k);
+            let bu: C64 = (0..INPUTS).map(|i| self.beta[k][i] * s.u[i]).sum();
+            let bud: C64 = (0..INPUTS).map(|i| self.beta[k][i] * s.u_dot[i]).sum();
+            let bound =
+                e.norm() * s.zeta(k).norm() + f1.norm() * bu.norm() + f2.norm() * bud.norm();
+            let representable = bound < 1e300; // false for NaN too
+            if !representable {
+                return Err(ModelError::ForcedOverflow {
+                    lambda: self.lambda[k],
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The factors of step size h in `s` (kept from the last step, shifted from a nearby one,
+    /// or formed in full).
+    fn prepare(&self, s: &mut ForcedState, h: f64) {
         if s.factors.as_ref().map(|f| f.h) != Some(h) {
             let near = |f: &Factors| {
                 let lam_max = self.lambda.iter().map(|l| l.norm()).fold(0.0, f64::max);
@@ -416,6 +449,13 @@ impl ForcedModel {
                 }
             });
         }
+    }
+
+    /// Advances by h with the inputs linear over the step (u, u_dot of the state); the inputs
+    /// end at u + h u_dot. [`ForcedModel::check_step`] says beforehand whether the amplitudes
+    /// stay finite.
+    pub fn step(&self, s: &mut ForcedState, h: f64) {
+        self.prepare(s, h);
         let Some(f) = s.factors.as_ref() else {
             unreachable!("the factors were just formed")
         };
