@@ -13,10 +13,13 @@
 //! 5. the outcome is mapped to an fmi2Status; on fmi2Error the message goes to the logger and the
 //!    instance enters the Error state, where only what the standard allows is accepted.
 //!
-//! The registries hold addresses only, so one library serves one model type: the exports are
-//! generated for exactly one [`FmuModel`] per build (`exports.rs`, one cargo feature per
-//! model), and every instance and FMU state in the registries is one of that model.
+//! The instance registry holds addresses only, so one library serves one model type: the
+//! exports are generated for exactly one [`FmuModel`] per build (`exports.rs`, one cargo
+//! feature per model), and every instance is one of that model. The FMU-state registry owns the
+//! states themselves (handles, copies in and out under its lock; see [`register_state`]).
 
+use std::any::Any;
+use std::collections::BTreeMap;
 use std::ffi::CStr;
 use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::sync::atomic::{AtomicUsize, Ordering};
@@ -66,26 +69,33 @@ fn instance_contains(p: usize) -> bool {
         .any(|slot| slot.load(Ordering::Acquire) == p)
 }
 
-/// Addresses of the live FMU states (not on the hot path).
-static STATES: Mutex<Vec<usize>> = Mutex::new(Vec::new());
-
-fn registry_insert(reg: &Mutex<Vec<usize>>, p: usize) {
-    reg.lock().unwrap_or_else(|e| e.into_inner()).push(p);
+/// The live FMU states: the registry owns them. An fmi2FMUstate is a handle into it (a number,
+/// never an address: nothing a master passes is dereferenced as a state), and each state
+/// records the instance that wrote it, which frees it with itself (FMI 2.0.2, 2.1.5:
+/// fmi2FreeInstance "frees all the allocated memory and other resources that have been
+/// allocated by the functions of the FMU interface"). Reading a state clones it under the lock
+/// and writing replaces it under the lock, so two instances restoring one state on two threads
+/// each get their own copy: no reference to a state ever leaves the lock.
+struct StateEntry {
+    /// The instance (its address) that wrote the state.
+    owner: usize,
+    /// A `Snapshot<M>` of the library's one model.
+    snapshot: Box<dyn Any + Send>,
 }
 
-fn registry_remove(reg: &Mutex<Vec<usize>>, p: usize) -> bool {
-    let mut guard = reg.lock().unwrap_or_else(|e| e.into_inner());
-    match guard.iter().position(|q| *q == p) {
-        Some(i) => {
-            guard.swap_remove(i);
-            true
-        }
-        None => false,
-    }
+static STATES: Mutex<BTreeMap<usize, StateEntry>> = Mutex::new(BTreeMap::new());
+/// The next state handle (odd, so that no aligned address a master might pass by mistake is
+/// one).
+static NEXT_STATE: AtomicUsize = AtomicUsize::new(0x5741_7E01);
+
+fn states() -> std::sync::MutexGuard<'static, BTreeMap<usize, StateEntry>> {
+    STATES.lock().unwrap_or_else(|e| e.into_inner())
 }
 
-fn registry_contains(reg: &Mutex<Vec<usize>>, p: usize) -> bool {
-    reg.lock().unwrap_or_else(|e| e.into_inner()).contains(&p)
+fn unknown_state() -> Failure {
+    Failure(
+        "the FMU state is not one this FMU created (or it was freed, or its instance was)".into(),
+    )
 }
 
 /// Moves a new instance to the heap and registers it: the only `Box::into_raw` of instances.
@@ -111,6 +121,7 @@ pub fn free_instance<M: FmuModel>(c: fmi2Component) -> bool {
     // it is removed from the registry first, so no later call can reach it.
     let instance = unsafe { Box::from_raw(c as *mut Instance<M>) };
     drop(instance);
+    free_states_of(c as usize);
     true
 }
 
@@ -235,47 +246,68 @@ pub unsafe fn c_str<'a>(p: *const std::ffi::c_char) -> Option<&'a CStr> {
     }
 }
 
-/// Moves a snapshot to the heap as an fmi2FMUstate and registers it.
-pub fn register_state<M: FmuModel>(snapshot: Snapshot<M>) -> fmi2FMUstate {
-    let p = Box::into_raw(Box::new(snapshot));
-    registry_insert(&STATES, p as usize);
-    p as fmi2FMUstate
+/// Registers a snapshot written by `owner` as a new FMU state; its handle.
+pub fn register_state<M: FmuModel>(owner: fmi2Component, snapshot: Snapshot<M>) -> fmi2FMUstate {
+    let handle = NEXT_STATE.fetch_add(2, Ordering::Relaxed);
+    let entry = StateEntry {
+        owner: owner as usize,
+        snapshot: Box::new(snapshot),
+    };
+    states().insert(handle, entry);
+    handle as fmi2FMUstate
 }
 
-/// Replaces the content of a live FMU state.
-pub fn overwrite_state<M: FmuModel>(s: fmi2FMUstate, snapshot: Snapshot<M>) -> Result<(), Failure> {
-    let target = state_mut::<M>(s)?;
-    *target = snapshot;
+/// Replaces the content of a live FMU state (fmi2GetFMUstate with a state given); `owner` is
+/// now the instance that frees it.
+pub fn overwrite_state<M: FmuModel>(
+    owner: fmi2Component,
+    s: fmi2FMUstate,
+    snapshot: Snapshot<M>,
+) -> Result<(), Failure> {
+    let mut registry = states();
+    let entry = registry.get_mut(&(s as usize)).ok_or_else(unknown_state)?;
+    *entry = StateEntry {
+        owner: owner as usize,
+        snapshot: Box::new(snapshot),
+    };
     Ok(())
 }
 
-fn state_mut<'a, M: FmuModel>(s: fmi2FMUstate) -> Result<&'a mut Snapshot<M>, Failure> {
-    if s.is_null() || !registry_contains(&STATES, s as usize) {
-        return Err(Failure(
-            "the FMU state is not one this FMU created (or it was freed)".into(),
-        ));
-    }
-    // SAFETY: registered FMU states are live Box<Snapshot<M>> allocations of `register_state`
-    // (one model per library, module docs); the master does not use one FMU state from two
-    // threads at once.
-    Ok(unsafe { &mut *(s as *mut Snapshot<M>) })
-}
-
-/// The live FMU state behind `s`.
-pub fn state_ref<'a, M: FmuModel>(s: fmi2FMUstate) -> Result<&'a Snapshot<M>, Failure> {
-    state_mut::<M>(s).map(|s| &*s)
+/// A copy of the live FMU state behind `s`.
+pub fn state_copy<M: FmuModel>(s: fmi2FMUstate) -> Result<Snapshot<M>, Failure> {
+    let registry = states();
+    registry
+        .get(&(s as usize))
+        .and_then(|e| e.snapshot.downcast_ref::<Snapshot<M>>())
+        .cloned()
+        .ok_or_else(unknown_state)
 }
 
 /// Unregisters and drops an FMU state.
-pub fn free_state<M: FmuModel>(s: fmi2FMUstate) -> Result<(), Failure> {
-    if s.is_null() || !registry_remove(&STATES, s as usize) {
-        return Err(Failure(
-            "fmi2FreeFMUstate: the FMU state is not one this FMU created (or it was freed already)"
-                .into(),
-        ));
+pub fn free_state(s: fmi2FMUstate) -> Result<(), Failure> {
+    let entry = states().remove(&(s as usize));
+    match entry {
+        Some(_) => Ok(()),
+        None => Err(Failure(format!("fmi2FreeFMUstate: {}", unknown_state().0))),
     }
-    // SAFETY: registered by `register_state` (Box::into_raw) and now unregistered: this is the
-    // only owner.
-    drop(unsafe { Box::from_raw(s as *mut Snapshot<M>) });
-    Ok(())
+}
+
+/// Drops every FMU state `owner` wrote (with the instance).
+fn free_states_of(owner: usize) {
+    // (Dropped outside the lock.)
+    let freed: Vec<StateEntry> = {
+        let mut registry = states();
+        let handles: Vec<usize> = registry
+            .iter()
+            .filter(|(_, e)| e.owner == owner)
+            .map(|(h, _)| *h)
+            .collect();
+        handles.iter().filter_map(|h| registry.remove(h)).collect()
+    };
+    drop(freed);
+}
+
+/// The number of live FMU states in the process (for the tests of their lifetime).
+pub fn live_states() -> usize {
+    states().len()
 }

@@ -17,7 +17,7 @@ use std::ffi::c_char;
 use super::bindings::*;
 use super::boundary::{
     c_str, free_instance, free_state, overwrite_state, refuse_everywhere, register_instance,
-    register_state, slice, slice_mut, state_ref, with_instance,
+    register_state, slice, slice_mut, state_copy, with_instance,
 };
 use super::instance::{log_refusal, Callbacks, Failure, Instance, Success};
 use super::snapshot::Snapshot;
@@ -324,10 +324,10 @@ pub unsafe fn get_fmu_state<M: FmuModel>(
         let slot = unsafe { &mut *FMUstate };
         let snapshot = inst.snapshot()?;
         if slot.is_null() {
-            *slot = register_state(snapshot);
+            *slot = register_state(c, snapshot);
         } else {
             // FMI 2.0: a non-null pointer is a state to overwrite.
-            overwrite_state(*slot, snapshot)?;
+            overwrite_state(c, *slot, snapshot)?;
         }
         Ok(Success::Ok)
     })
@@ -336,8 +336,8 @@ pub unsafe fn get_fmu_state<M: FmuModel>(
 pub fn set_fmu_state<M: FmuModel>(c: fmi2Component, FMUstate: fmi2FMUstate) -> fmi2Status {
     with_instance::<M>(c, "fmi2SetFMUstate", Func::SetFmuState, |inst| {
         let snapshot =
-            state_ref::<M>(FMUstate).map_err(|f| Failure(format!("fmi2SetFMUstate: {}", f.0)))?;
-        inst.restore(&snapshot.clone())
+            state_copy::<M>(FMUstate).map_err(|f| Failure(format!("fmi2SetFMUstate: {}", f.0)))?;
+        inst.restore(&snapshot)
     })
 }
 
@@ -358,7 +358,7 @@ pub unsafe fn free_fmu_state<M: FmuModel>(
         if slot.is_null() {
             return Ok(Success::Ok);
         }
-        free_state::<M>(*slot)?;
+        free_state(*slot)?;
         *slot = std::ptr::null_mut();
         Ok(Success::Ok)
     })
@@ -376,7 +376,7 @@ pub unsafe fn serialized_fmu_state_size<M: FmuModel>(
         "fmi2SerializedFMUstateSize",
         Func::SerializedFmuStateSize,
         |_| {
-            let snapshot = state_ref::<M>(FMUstate)?;
+            let snapshot = state_copy::<M>(FMUstate)?;
             if size.is_null() {
                 return Err(Failure(
                     "fmi2SerializedFMUstateSize: size is a null pointer".into(),
@@ -398,7 +398,7 @@ pub unsafe fn serialize_fmu_state<M: FmuModel>(
     size: usize,
 ) -> fmi2Status {
     with_instance::<M>(c, "fmi2SerializeFMUstate", Func::SerializeFmuState, |_| {
-        let bytes = state_ref::<M>(FMUstate)?.serialize();
+        let bytes = state_copy::<M>(FMUstate)?.serialize();
         if size != bytes.len() {
             return Err(Failure(format!(
                 "fmi2SerializeFMUstate: size = {size}, but the state needs {} bytes (fmi2SerializedFMUstateSize)",
@@ -436,9 +436,9 @@ pub unsafe fn de_serialize_fmu_state<M: FmuModel>(
             // SAFETY: non-null, the master's fmi2FMUstate variable.
             let slot = unsafe { &mut *FMUstate };
             if slot.is_null() {
-                *slot = register_state(snapshot);
+                *slot = register_state(c, snapshot);
             } else {
-                overwrite_state(*slot, snapshot)?;
+                overwrite_state(c, *slot, snapshot)?;
             }
             Ok(Success::Ok)
         },

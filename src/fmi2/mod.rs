@@ -17,5 +17,9 @@ mod instance;
 mod snapshot;
 mod state;
 
+/// The number of live FMU states in the process (they die with fmi2FreeFMUstate or with the
+/// instance that wrote them): for the tests of their lifetime.
+pub use boundary::live_states;
+
 #[cfg(test)]
 mod tests;
