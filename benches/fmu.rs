@@ -6,8 +6,8 @@ use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
-use fmi_sys::fmi2::{fmi2CallbackFunctions, fmi2Component};
 use trackvehicle::description::instantiation_token;
+use trackvehicle::fmi2::bindings::{fmi2CallbackFunctions, fmi2Component};
 use trackvehicle::fmi2::exports::*;
 use trackvehicle::model::{FreeResponse, InitialOffsets, Params};
 use trackvehicle::track_vehicle::TrackVehicle;

@@ -13,8 +13,8 @@ use std::ffi::CString;
 use std::ptr::{null, null_mut};
 use std::time::Instant;
 
-use fmi_sys::fmi2::{fmi2CallbackFunctions, fmi2Component};
 use trackvehicle::description::instantiation_token;
+use trackvehicle::fmi2::bindings::{fmi2CallbackFunctions, fmi2Component};
 use trackvehicle::fmi2::exports::*;
 use trackvehicle::track_vehicle::TrackVehicle;
 use trackvehicle::variables::{self, Causality};

@@ -11,7 +11,7 @@ use trackvehicle::model::{Channel, FreeResponse, InitialOffsets, Params};
 use trackvehicle::track_vehicle::TrackVehicle;
 use trackvehicle::variables::{lookup, ScalarType, REALS};
 
-use fmi_sys::fmi2::{
+use trackvehicle::fmi2::bindings::{
     fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Status_fmi2Error as ERROR,
     fmi2Status_fmi2OK as OK, fmi2Status_fmi2Warning as WARNING,
 };
@@ -324,7 +324,7 @@ fn instances_on_threads_are_independent() {
 /// fmi2SetFMUstate back to an earlier state goes on stepping.
 #[test]
 fn an_overflowing_step_is_discarded_with_the_status_functions_answering() {
-    use fmi_sys::fmi2::{
+    use trackvehicle::fmi2::bindings::{
         fmi2StatusKind_fmi2LastSuccessfulTime, fmi2StatusKind_fmi2Terminated,
         fmi2Status_fmi2Discard as DISCARD,
     };

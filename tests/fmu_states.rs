@@ -9,7 +9,7 @@ use trackvehicle::fmi2::exports::*;
 use trackvehicle::track_vehicle::TrackVehicle;
 use trackvehicle::variables::{lookup, ScalarType};
 
-use fmi_sys::fmi2::{
+use trackvehicle::fmi2::bindings::{
     fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Status_fmi2Error as ERROR,
     fmi2Status_fmi2OK as OK,
 };

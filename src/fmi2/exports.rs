@@ -479,44 +479,47 @@ macro_rules! fmi2_exports {
         }
 
         // Every export against its bindgen typedef: a wrong signature cannot build.
-        const _: ::fmi_sys::fmi2::fmi2GetTypesPlatformTYPE = Some(fmi2GetTypesPlatform);
-        const _: ::fmi_sys::fmi2::fmi2GetVersionTYPE = Some(fmi2GetVersion);
-        const _: ::fmi_sys::fmi2::fmi2SetDebugLoggingTYPE = Some(fmi2SetDebugLogging);
-        const _: ::fmi_sys::fmi2::fmi2InstantiateTYPE = Some(fmi2Instantiate);
-        const _: ::fmi_sys::fmi2::fmi2FreeInstanceTYPE = Some(fmi2FreeInstance);
-        const _: ::fmi_sys::fmi2::fmi2SetupExperimentTYPE = Some(fmi2SetupExperiment);
-        const _: ::fmi_sys::fmi2::fmi2EnterInitializationModeTYPE =
+        const _: $crate::fmi2::bindings::fmi2GetTypesPlatformTYPE = Some(fmi2GetTypesPlatform);
+        const _: $crate::fmi2::bindings::fmi2GetVersionTYPE = Some(fmi2GetVersion);
+        const _: $crate::fmi2::bindings::fmi2SetDebugLoggingTYPE = Some(fmi2SetDebugLogging);
+        const _: $crate::fmi2::bindings::fmi2InstantiateTYPE = Some(fmi2Instantiate);
+        const _: $crate::fmi2::bindings::fmi2FreeInstanceTYPE = Some(fmi2FreeInstance);
+        const _: $crate::fmi2::bindings::fmi2SetupExperimentTYPE = Some(fmi2SetupExperiment);
+        const _: $crate::fmi2::bindings::fmi2EnterInitializationModeTYPE =
             Some(fmi2EnterInitializationMode);
-        const _: ::fmi_sys::fmi2::fmi2ExitInitializationModeTYPE = Some(fmi2ExitInitializationMode);
-        const _: ::fmi_sys::fmi2::fmi2TerminateTYPE = Some(fmi2Terminate);
-        const _: ::fmi_sys::fmi2::fmi2ResetTYPE = Some(fmi2Reset);
-        const _: ::fmi_sys::fmi2::fmi2GetRealTYPE = Some(fmi2GetReal);
-        const _: ::fmi_sys::fmi2::fmi2GetIntegerTYPE = Some(fmi2GetInteger);
-        const _: ::fmi_sys::fmi2::fmi2GetBooleanTYPE = Some(fmi2GetBoolean);
-        const _: ::fmi_sys::fmi2::fmi2GetStringTYPE = Some(fmi2GetString);
-        const _: ::fmi_sys::fmi2::fmi2SetRealTYPE = Some(fmi2SetReal);
-        const _: ::fmi_sys::fmi2::fmi2SetIntegerTYPE = Some(fmi2SetInteger);
-        const _: ::fmi_sys::fmi2::fmi2SetBooleanTYPE = Some(fmi2SetBoolean);
-        const _: ::fmi_sys::fmi2::fmi2SetStringTYPE = Some(fmi2SetString);
-        const _: ::fmi_sys::fmi2::fmi2GetFMUstateTYPE = Some(fmi2GetFMUstate);
-        const _: ::fmi_sys::fmi2::fmi2SetFMUstateTYPE = Some(fmi2SetFMUstate);
-        const _: ::fmi_sys::fmi2::fmi2FreeFMUstateTYPE = Some(fmi2FreeFMUstate);
-        const _: ::fmi_sys::fmi2::fmi2SerializedFMUstateSizeTYPE = Some(fmi2SerializedFMUstateSize);
-        const _: ::fmi_sys::fmi2::fmi2SerializeFMUstateTYPE = Some(fmi2SerializeFMUstate);
-        const _: ::fmi_sys::fmi2::fmi2DeSerializeFMUstateTYPE = Some(fmi2DeSerializeFMUstate);
-        const _: ::fmi_sys::fmi2::fmi2GetDirectionalDerivativeTYPE =
+        const _: $crate::fmi2::bindings::fmi2ExitInitializationModeTYPE =
+            Some(fmi2ExitInitializationMode);
+        const _: $crate::fmi2::bindings::fmi2TerminateTYPE = Some(fmi2Terminate);
+        const _: $crate::fmi2::bindings::fmi2ResetTYPE = Some(fmi2Reset);
+        const _: $crate::fmi2::bindings::fmi2GetRealTYPE = Some(fmi2GetReal);
+        const _: $crate::fmi2::bindings::fmi2GetIntegerTYPE = Some(fmi2GetInteger);
+        const _: $crate::fmi2::bindings::fmi2GetBooleanTYPE = Some(fmi2GetBoolean);
+        const _: $crate::fmi2::bindings::fmi2GetStringTYPE = Some(fmi2GetString);
+        const _: $crate::fmi2::bindings::fmi2SetRealTYPE = Some(fmi2SetReal);
+        const _: $crate::fmi2::bindings::fmi2SetIntegerTYPE = Some(fmi2SetInteger);
+        const _: $crate::fmi2::bindings::fmi2SetBooleanTYPE = Some(fmi2SetBoolean);
+        const _: $crate::fmi2::bindings::fmi2SetStringTYPE = Some(fmi2SetString);
+        const _: $crate::fmi2::bindings::fmi2GetFMUstateTYPE = Some(fmi2GetFMUstate);
+        const _: $crate::fmi2::bindings::fmi2SetFMUstateTYPE = Some(fmi2SetFMUstate);
+        const _: $crate::fmi2::bindings::fmi2FreeFMUstateTYPE = Some(fmi2FreeFMUstate);
+        const _: $crate::fmi2::bindings::fmi2SerializedFMUstateSizeTYPE =
+            Some(fmi2SerializedFMUstateSize);
+        const _: $crate::fmi2::bindings::fmi2SerializeFMUstateTYPE = Some(fmi2SerializeFMUstate);
+        const _: $crate::fmi2::bindings::fmi2DeSerializeFMUstateTYPE =
+            Some(fmi2DeSerializeFMUstate);
+        const _: $crate::fmi2::bindings::fmi2GetDirectionalDerivativeTYPE =
             Some(fmi2GetDirectionalDerivative);
-        const _: ::fmi_sys::fmi2::fmi2SetRealInputDerivativesTYPE =
+        const _: $crate::fmi2::bindings::fmi2SetRealInputDerivativesTYPE =
             Some(fmi2SetRealInputDerivatives);
-        const _: ::fmi_sys::fmi2::fmi2GetRealOutputDerivativesTYPE =
+        const _: $crate::fmi2::bindings::fmi2GetRealOutputDerivativesTYPE =
             Some(fmi2GetRealOutputDerivatives);
-        const _: ::fmi_sys::fmi2::fmi2DoStepTYPE = Some(fmi2DoStep);
-        const _: ::fmi_sys::fmi2::fmi2CancelStepTYPE = Some(fmi2CancelStep);
-        const _: ::fmi_sys::fmi2::fmi2GetStatusTYPE = Some(fmi2GetStatus);
-        const _: ::fmi_sys::fmi2::fmi2GetRealStatusTYPE = Some(fmi2GetRealStatus);
-        const _: ::fmi_sys::fmi2::fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
-        const _: ::fmi_sys::fmi2::fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
-        const _: ::fmi_sys::fmi2::fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
+        const _: $crate::fmi2::bindings::fmi2DoStepTYPE = Some(fmi2DoStep);
+        const _: $crate::fmi2::bindings::fmi2CancelStepTYPE = Some(fmi2CancelStep);
+        const _: $crate::fmi2::bindings::fmi2GetStatusTYPE = Some(fmi2GetStatus);
+        const _: $crate::fmi2::bindings::fmi2GetRealStatusTYPE = Some(fmi2GetRealStatus);
+        const _: $crate::fmi2::bindings::fmi2GetIntegerStatusTYPE = Some(fmi2GetIntegerStatus);
+        const _: $crate::fmi2::bindings::fmi2GetBooleanStatusTYPE = Some(fmi2GetBooleanStatus);
+        const _: $crate::fmi2::bindings::fmi2GetStringStatusTYPE = Some(fmi2GetStringStatus);
     };
 }
 

@@ -1,7 +1,7 @@
 //! The FMI 2.0 co-simulation interface for any [`FmuModel`](crate::fmu::FmuModel): the only
 //! place with `unsafe`.
 //!
-//! - `bindings`: the bindgen types and typedefs of the official headers (via `fmi-sys`);
+//! - `bindings`: the bindgen types and typedefs of the official headers (generated in build.rs);
 //! - `state`: the state machine as one table of allowed calls;
 //! - `instance`: an instance of a model, its logger and its operations (safe Rust);
 //! - `snapshot`: FMU states and their versioned, checksummed serialised form;
@@ -9,7 +9,7 @@
 //! - `calls`: the body of every `fmi2*` function, generic over the model;
 //! - `exports`: the `#[no_mangle]` functions of the one model this build exports.
 
-pub(crate) mod bindings;
+pub mod bindings;
 mod boundary;
 pub(crate) mod calls;
 pub mod exports;
