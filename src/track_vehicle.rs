@@ -493,6 +493,22 @@ impl FmuModel for TrackVehicle {
             }
             e => model_error(e),
         };
+        // A ramp must end within the input's range.
+        if let Some(d) = solved.drive.as_ref() {
+            for i in crate::model::forced::Input::ALL {
+                let k = i.index();
+                if d.u_dot[k] != 0.0 {
+                    i.check(d.u[k] + h * d.u_dot[k], false).map_err(|what| {
+                        FmuError::InvalidArgument {
+                            function: "fmi2DoStep",
+                            what: format!("the input's ramp would end at {what}"),
+                            allowed: "a step within which every ramp stays in its input's range"
+                                .into(),
+                        }
+                    })?;
+                }
+            }
+        }
         solved.modal.check_step(h).map_err(step_failed)?;
         if let (Ok(f), Some(d)) = (&solved.forced, solved.drive.as_mut()) {
             if !d.is_quiet() {
@@ -563,6 +579,19 @@ impl FmuModel for TrackVehicle {
         Ok(())
     }
 
+    /// Inputs within their ranges (`Input::limit`), refused at the set with the range.
+    fn check(&self, row: &Access, value: Value) -> Result<(), FmuError> {
+        if let (Access::Input(i), Value::Real(x)) = (row, value) {
+            i.check(x, false)
+                .map_err(|what| FmuError::InvalidArgument {
+                    function: "fmi2SetReal",
+                    what,
+                    allowed: "the input's range (docs/fmu.md)".into(),
+                })?;
+        }
+        Ok(())
+    }
+
     fn set(&mut self, row: &Access, value: Value) {
         match (row, value) {
             (Access::RailStatic, Value::Boolean(b)) => self.setup.rail_static = b,
@@ -594,6 +623,16 @@ impl FmuModel for TrackVehicle {
                     what: format!("order {order}"),
                     allowed: "order 1 (inputs linear over a step)".into(),
                 });
+            }
+        }
+        for (row, x) in rows.iter().zip(values) {
+            if let Access::Input(i) = row {
+                i.check(*x, true)
+                    .map_err(|what| FmuError::InvalidArgument {
+                        function: "fmi2SetRealInputDerivatives",
+                        what,
+                        allowed: "the input rate's range (docs/fmu.md)".into(),
+                    })?;
             }
         }
         for (row, x) in rows.iter().zip(values) {
@@ -688,6 +727,12 @@ impl FmuModel for TrackVehicle {
                     "an input or input rate is not finite".into(),
                 ));
             }
+        }
+        // The inputs' ranges, as fmi2SetReal and fmi2SetRealInputDerivatives hold them.
+        for i in crate::model::forced::Input::ALL {
+            i.check(inputs[i.index()], false)
+                .and_then(|_| i.check(rates[i.index()], true))
+                .map_err(|what| StateError::Invalid(format!("out of range: {what}")))?;
         }
         let n = r.u16()? as usize;
         let mut forced = Vec::with_capacity(n.min(4096));

@@ -570,6 +570,22 @@ impl<M: FmuModel> Instance<M> {
     pub fn restore(&mut self, snap: &Snapshot<M>) -> Outcome {
         let table = M::table();
         let rows_of = |c| table.rows().iter().filter(move |v| v.causality == c);
+        // The model's own checks of every value (a deserialised state passed only its
+        // checksum and finiteness), before anything is set.
+        for c in [Causality::Parameter, Causality::Input] {
+            let values = if c == Causality::Parameter {
+                &snap.parameters
+            } else {
+                &snap.inputs
+            };
+            for (v, value) in rows_of(c).zip(values) {
+                self.model.check(&v.access, *value).map_err(|e| {
+                    Failure(format!(
+                        "fmi2SetFMUstate: a value of the state is refused ({e})"
+                    ))
+                })?;
+            }
+        }
         for (v, value) in rows_of(Causality::Parameter).zip(&snap.parameters) {
             self.model.set(&v.access, *value);
         }

@@ -413,3 +413,59 @@ fn the_forced_part_has_the_overflow_guard_of_the_free_part() {
     assert_eq!(i.state, FmiState::StepFailed);
     assert_eq!(get_real(&mut i, "carbody.z"), z);
 }
+
+/// Inputs outside their documented ranges are refused at the set with the name and the range,
+/// the state untouched, and the instance goes on with finite outputs (irregularity1.r = 1e300
+/// and actuator1.F = 1e308 were accepted, and every later step gave fmi2OK with NaN outputs
+/// for good); so are rates beyond theirs, a ramp that would leave the range within a step, and
+/// FMU states that carry such values (serialised or not).
+#[test]
+fn inputs_outside_their_ranges_are_refused_and_leave_the_instance_whole() {
+    let mut i = running::<TrackVehicle>();
+    i.do_step(0.0, 1e-3).unwrap();
+    set_reals(&mut i, &[("irregularity1.r", 1e-3)]).unwrap();
+    let good = i.snapshot().unwrap();
+    for (name, x, range) in [
+        ("irregularity1.r", 1e300, "1e-1 m"),
+        ("irregularity2.r", -0.2, "1e-1 m"),
+        ("actuator1.F", 1e308, "1e7 N"),
+        ("carbody.F", -2e8, "1e8 N"),
+        ("carbody.M", 5e9, "1e9 N.m"),
+    ] {
+        let m = message(set_reals(&mut i, &[(name, x)]));
+        assert!(m.contains(name) && m.contains(range), "{m}");
+    }
+    assert_eq!(get_real(&mut i, "irregularity1.r"), 1e-3);
+    assert_eq!(get_real(&mut i, "actuator1.F"), 0.0);
+    // Rates: beyond theirs refused; within, a ramp that would leave the range in the step.
+    let r1 = vr::<TrackVehicle>("irregularity1.r");
+    let m = i.set_input_derivatives(&[r1], &[1], &[2e4]).unwrap_err().0;
+    assert!(
+        m.contains("rate of irregularity1.r") && m.contains("1e4 m/s"),
+        "{m}"
+    );
+    i.set_input_derivatives(&[r1], &[1], &[1.0]).unwrap();
+    let z = get_real(&mut i, "contact1.F");
+    let m = message(i.do_step(1e-3, 0.5));
+    assert!(m.contains("ramp") && m.contains("irregularity1.r"), "{m}");
+    assert_eq!(get_real(&mut i, "contact1.F"), z);
+    i.do_step(1e-3, 1e-3).unwrap();
+    for name in ["carbody.z", "contact1.F", "wheelset1.Z_ddot", "x"] {
+        assert!(get_real(&mut i, name).is_finite(), "{name}");
+    }
+    // States with an input out of range: refused by fmi2SetFMUstate and by deserialisation.
+    let mut bad = good.clone();
+    bad.inputs[0] = Value::Real(1.0);
+    assert!(message(i.restore(&bad)).contains("irregularity1.r"));
+    let mut bad = good.clone();
+    bad.saved.rates[2] = 1e20;
+    let Err(e) = Snapshot::<TrackVehicle>::deserialize(&bad.serialize()) else {
+        panic!("an out-of-range rate deserialised")
+    };
+    assert!(
+        e.contains("out of range") && e.contains("actuator1.F"),
+        "{e}"
+    );
+    i.restore(&good).unwrap();
+    assert_eq!(get_real(&mut i, "irregularity1.r"), 1e-3);
+}

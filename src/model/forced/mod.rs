@@ -262,4 +262,45 @@ impl Input {
     pub fn from_name(name: &str) -> Option<Input> {
         Input::ALL.into_iter().find(|i| i.name() == name)
     }
+
+    /// The largest magnitude the input may take, with its unit: far beyond any physical
+    /// excitation (a 100 mm step of the rail surface, a force of about 30 times the vehicle's
+    /// weight), well inside what keeps every response finite.
+    pub const fn limit(self) -> (f64, &'static str) {
+        match self {
+            Input::Irregularity1 | Input::Irregularity2 => (0.1, "m"),
+            Input::Actuator1 | Input::Actuator2 => (1e7, "N"),
+            Input::CarbodyF => (1e8, "N"),
+            Input::CarbodyM => (1e9, "N.m"),
+        }
+    }
+
+    /// The largest magnitude of the input's rate (fmi2SetRealInputDerivatives), with its unit:
+    /// the limit reached in 10 us (a 100 mm step at 10 km/s).
+    pub const fn rate_limit(self) -> (f64, &'static str) {
+        match self {
+            Input::Irregularity1 | Input::Irregularity2 => (1e4, "m/s"),
+            Input::Actuator1 | Input::Actuator2 => (1e12, "N/s"),
+            Input::CarbodyF => (1e13, "N/s"),
+            Input::CarbodyM => (1e14, "N.m/s"),
+        }
+    }
+
+    /// Whether `x` is within the input's range (`rate`: its rate's), or the message that says
+    /// it is not.
+    pub fn check(self, x: f64, rate: bool) -> Result<(), String> {
+        let (limit, unit) = if rate {
+            self.rate_limit()
+        } else {
+            self.limit()
+        };
+        if x.abs() <= limit {
+            return Ok(());
+        }
+        let what = if rate { "the rate of " } else { "" };
+        Err(format!(
+            "{what}{} = {x:e} {unit}; allowed is a magnitude up to {limit:e} {unit}",
+            self.name()
+        ))
+    }
 }
