@@ -884,7 +884,11 @@ impl FmuModel for TrackVehicle {
         let Some(s) = self.solved.as_ref() else {
             return Err(FmuError::Model("the model is not solved".into()));
         };
+        // In Initialization Mode the unknowns are those of the release, which an input moves
+        // through the physical feed-through D_0 alone (no impulse of the contact damper);
+        // afterwards an input set at a communication point acts through D = C B_1 + D_0.
         let d = match &s.forced {
+            Ok(f) if state.before_exit_initialization() => &f.model.d0,
             Ok(f) => &f.model.d,
             Err(why) => {
                 return Err(FmuError::Model(format!(

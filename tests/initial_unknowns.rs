@@ -234,3 +234,47 @@ fn outputs_read_in_initialization_mode_follow_an_input_set_there() {
         );
     }
 }
+
+/// fmi2GetDirectionalDerivative in Initialization Mode: the derivative of every output at the
+/// release with respect to each input equals the change of the output read there when the input
+/// is set (linear in the inputs: one difference is exact to rounding). It used the stepping
+/// feed-through before, which holds the contact damper's impulse (a wheelset velocity per unit
+/// irregularity that the release does not have).
+#[test]
+fn directional_derivatives_in_initialization_mode_are_those_of_the_release() {
+    let rows = TrackVehicle::table().rows();
+    let outputs: Vec<&Variable<_>> = rows
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.ty == ScalarType::Real)
+        .collect();
+    let accesses: Vec<_> = outputs.iter().map(|v| v.access).collect();
+    for input in rows.iter().filter(|v| v.causality == Causality::Input) {
+        let mut m = TrackVehicle::new();
+        let base = real_outputs(&mut m, INIT);
+        let mut derivative = vec![0.0; accesses.len()];
+        m.directional_derivative(INIT, &accesses, &[input.access], &[1.0], &mut derivative)
+            .expect("directional derivatives");
+        let delta = if input.name.contains("irregularity") {
+            1e-4
+        } else {
+            1e3
+        };
+        m.set(&input.access, Value::Real(delta));
+        let moved = real_outputs(&mut m, INIT);
+        for (k, v) in outputs.iter().enumerate() {
+            let difference = (moved[k].1 - base[k].1) / delta;
+            let scale = difference.abs().max(derivative[k].abs());
+            // Rounding: of the outputs (up to 1e6 N) over the difference, and of the modal
+            // form's reconstruction of the release (1e-16 m/s per m of irregularity where the
+            // derivative is zero); the smallest true entry is 2e-6 (1 / Theta).
+            let floor = 1e-12 * base[k].1.abs().max(moved[k].1.abs()) / delta + 1e-10;
+            assert!(
+                (difference - derivative[k]).abs() <= 1e-9 * scale + floor,
+                "d {} / d {}: {:e}, the outputs moved by {difference:e}",
+                v.name,
+                input.name,
+                derivative[k]
+            );
+        }
+    }
+}

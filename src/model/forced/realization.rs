@@ -56,6 +56,9 @@ pub struct Realization {
     pub d: DMatrix<f64>,
     /// D_1: feed-through of the input rates.
     pub d1: DMatrix<f64>,
+    /// D_0: the physical feed-through of the inputs, y = C x + D_0 u + D_1 u' (what an input
+    /// does to the outputs at a fixed physical state: at the release, which has no impulse).
+    pub d0: DMatrix<f64>,
 }
 
 /// Index of the vehicle states: q = x[0..4], q' = x[4..8].
@@ -246,6 +249,7 @@ impl Realization {
             c,
             d,
             d1,
+            d0,
         }
     }
 

@@ -55,6 +55,8 @@ pub struct ForcedModel {
     /// Feed-through of the inputs and of their rates (OUTPUTS x INPUTS).
     pub d: [[f64; INPUTS]; OUTPUTS],
     pub d1: [[f64; INPUTS]; OUTPUTS],
+    /// The physical feed-through D_0 (the outputs' dependence on the inputs at the release).
+    pub d0: [[f64; INPUTS]; OUTPUTS],
     /// The hot path's layout of beta, out, d and d1.
     hot: Tables,
     /// The state jump per unit input jump, for starting from a physical state.
@@ -321,6 +323,8 @@ impl ForcedModel {
         let padded = m.div_ceil(LANES) * LANES;
         let d: [[f64; INPUTS]; OUTPUTS] =
             std::array::from_fn(|o| std::array::from_fn(|i| r.d[(o, i)]));
+        let d0: [[f64; INPUTS]; OUTPUTS] =
+            std::array::from_fn(|o| std::array::from_fn(|i| r.d0[(o, i)]));
         let d1: [[f64; INPUTS]; OUTPUTS] =
             std::array::from_fn(|o| std::array::from_fn(|i| r.d1[(o, i)]));
         let mut beta_blocks = vec![BetaBlock::default(); padded / LANES];
@@ -356,6 +360,7 @@ impl ForcedModel {
             out,
             d,
             d1,
+            d0,
             hot,
             b1: r.b1.clone(),
             v_inv,
