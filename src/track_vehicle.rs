@@ -162,7 +162,7 @@ fn solve(setup: &Setup) -> Result<Solved, ModelError> {
         };
         (response, forced)
     });
-    let response = response?;
+    let response = response.map_err(|e| crate::model::diagnosis::explain(&setup.params, e))?;
     let modal = response.state_at(0.0);
     let stable = !response.spectrum.is_unstable();
     let forced = forced

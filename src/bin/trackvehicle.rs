@@ -10,6 +10,7 @@
 use std::io::Write;
 use std::process::ExitCode;
 
+use trackvehicle::model::diagnosis::explain;
 use trackvehicle::model::forced::exact::ExactModel;
 use trackvehicle::model::forced::realization::PROBE;
 use trackvehicle::model::forced::{ForcedResponse, Input};
@@ -118,7 +119,7 @@ fn params(opts: &Options) -> Result<Params, Failure> {
 fn modes(args: &[String]) -> Result<(), Failure> {
     let opts = Options::parse(args, &["--params"], &["--json"])?;
     let p = params(&opts)?;
-    let spectrum = Spectrum::solve(&p).or_else(|e| fail(e.to_string()))?;
+    let spectrum = Spectrum::solve(&p).or_else(|e| fail(explain(&p, e).to_string()))?;
     let statics = StaticSolution::new(&p).or_else(|e| fail(e.to_string()))?;
     let text = if opts.get("--json").is_some() {
         modes_json(&spectrum, &statics)
@@ -251,7 +252,7 @@ fn simulate(args: &[String]) -> Result<(), Failure> {
         }
         None => InitialOffsets::default(),
     };
-    let response = FreeResponse::new(&p, &initial).or_else(|e| fail(e.to_string()))?;
+    let response = FreeResponse::new(&p, &initial).or_else(|e| fail(explain(&p, e).to_string()))?;
     let file = std::fs::File::create(&out_path)
         .or_else(|e| fail(format!("cannot create {out_path}: {e}")))?;
     let mut w = std::io::BufWriter::new(file);

@@ -469,3 +469,19 @@ fn inputs_outside_their_ranges_are_refused_and_leave_the_instance_whole() {
     i.restore(&good).unwrap();
     assert_eq!(get_real(&mut i, "irregularity1.r"), 1e-3);
 }
+
+/// A parameter set the spectrum cannot be solved for fails initialisation with what to change:
+/// the solver's reason and the parameter that, moved towards its default, makes it solvable,
+/// with a value that works (track.k ten times the default: the wheelset modes cross the cut).
+#[test]
+fn an_unsolvable_parameter_set_is_refused_with_what_to_change() {
+    let mut i = instance::<TrackVehicle>();
+    set_reals(&mut i, &[("track.k", 6e5)]).unwrap();
+    i.setup_experiment(0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
+    let m = message(i.exit_initialization_mode());
+    assert!(
+        m.contains("vehicle modes") && m.contains("it solves for track.k up to"),
+        "{m}"
+    );
+}

@@ -64,6 +64,12 @@ pub enum ModelError {
          lambda = {lambda} 1/s); the state is left at the start of the step"
     )]
     ForcedOverflow { lambda: Complex64 },
+    /// A spectrum that could not be solved, with what to change ([`crate::model::diagnosis`]).
+    #[error("{error}{remedy}")]
+    Diagnosed {
+        error: Box<ModelError>,
+        remedy: String,
+    },
     /// A time step that is not a finite positive number.
     #[error("invalid step size h = {h}: allowed is a finite number > 0")]
     InvalidStep { h: f64 },

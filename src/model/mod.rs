@@ -5,6 +5,7 @@ pub mod beam;
 pub mod cmath;
 mod counting;
 pub mod dd;
+pub mod diagnosis;
 pub mod error;
 pub mod forced;
 pub mod params;

@@ -207,6 +207,49 @@ impl Params {
         ]
     }
 
+    /// The FMU names of the parameters, in the order of [`Params::value`].
+    pub fn names() -> [&'static str; 22] {
+        Params::default().entries().map(|e| e.0)
+    }
+
+    /// Parameter `k` (in the order of [`Params::names`]) and its unit.
+    pub fn value(&self, k: usize) -> (f64, &'static str) {
+        let e = self.entries()[k];
+        (e.1, e.3)
+    }
+
+    /// The parameter set with parameter `k` (in the order of [`Params::names`]) set to `x`.
+    pub fn with_value(&self, k: usize, x: f64) -> Params {
+        let mut p = *self;
+        let (t, c, s) = (&mut p.track, &mut p.vehicle, &mut p.contact);
+        let field: &mut f64 = match k {
+            0 => &mut t.rho,
+            1 => &mut t.area,
+            2 => &mut t.inertia,
+            3 => &mut t.young,
+            4 => &mut t.s,
+            5 => &mut t.k,
+            6 => &mut c.l1,
+            7 => &mut c.l2,
+            8 => &mut c.h,
+            9 => &mut c.m1,
+            10 => &mut c.m2,
+            11 => &mut c.m,
+            12 => &mut c.theta,
+            13 => &mut c.s1,
+            14 => &mut c.s2,
+            15 => &mut c.k1,
+            16 => &mut c.k2,
+            17 => &mut c.a,
+            18 => &mut s.s_h,
+            19 => &mut s.k_h,
+            20 => &mut p.v,
+            _ => &mut p.g,
+        };
+        *field = x;
+        p
+    }
+
     /// Checks every parameter against its admissible range; the error names the parameter, its
     /// value and what is allowed. Zero foundation damping at or above the critical velocity is
     /// refused: P(lambda) then has purely imaginary roots and no decaying Green's function exists.
@@ -328,6 +371,24 @@ mod tests {
             assert!(text.contains(key), "{key} missing in {text}");
         }
         assert_eq!(Params::from_json(&text).unwrap(), p);
+    }
+
+    #[test]
+    fn with_value_sets_the_parameter_of_that_name() {
+        let d = Params::default();
+        for k in 0..22 {
+            let p = d.with_value(k, 12345.0);
+            for j in 0..22 {
+                let want = if j == k { 12345.0 } else { d.value(j).0 };
+                assert_eq!(
+                    p.value(j).0,
+                    want,
+                    "{} via {}",
+                    Params::names()[j],
+                    Params::names()[k]
+                );
+            }
+        }
     }
 
     #[test]
