@@ -423,6 +423,18 @@ impl FmuModel for TrackVehicle {
         }
         self.released = true;
         self.log_spectrum(log);
+        // Valid but physically useless parameters (contact.sH = 1: a static compression of
+        // 160 km) warn.
+        if let Some(s) = &self.solved {
+            for what in s.response.statics.implausible(&s.setup.params) {
+                log.log(
+                    true,
+                    LOG_WARNING,
+                    &format!("physically implausible parameters (the results are those of the linear model): {what}"),
+                );
+                status = Status::Warning;
+            }
+        }
         let Some(solved) = &self.solved else {
             return Err(FmuError::Model("the model is not solved".into()));
         };

@@ -1039,7 +1039,7 @@ impl Setup {
     /// Validates the whole setup: the model parameters (with their own messages), the initial
     /// offsets, and the probe and sensor positions (finite).
     pub fn validate(&self) -> Result<(), crate::model::ModelError> {
-        self.params.validate()?;
+        self.params.validate_ranges()?;
         self.initial.validate()?;
         for (name, value) in [("probe.xi", self.probe_xi), ("sensor.x", self.sensor_x)] {
             if !value.is_finite() {

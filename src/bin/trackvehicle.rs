@@ -112,7 +112,7 @@ fn params(opts: &Options) -> Result<Params, Failure> {
         Some(path) => Params::from_json(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))?,
         None => Params::default(),
     };
-    p.validate().or_else(|e| fail(e.to_string()))?;
+    p.validate_ranges().or_else(|e| fail(e.to_string()))?;
     Ok(p)
 }
 

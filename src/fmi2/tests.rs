@@ -485,3 +485,31 @@ fn an_unsolvable_parameter_set_is_refused_with_what_to_change() {
         "{m}"
     );
 }
+
+/// Valid but physically useless parameters initialise with fmi2Warning (contact.sH = 1 N/m: a
+/// static contact compression of about 80 km); the defaults initialise with fmi2OK.
+#[test]
+fn physically_implausible_parameters_warn() {
+    let mut i = instance::<TrackVehicle>();
+    set_reals(&mut i, &[("contact.sH", 1.0)]).unwrap();
+    i.setup_experiment(0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
+    assert!(matches!(i.exit_initialization_mode(), Ok(Success::Warning)));
+    let mut d = instance::<TrackVehicle>();
+    d.setup_experiment(0.0, None).unwrap();
+    d.enter_initialization_mode().unwrap();
+    assert!(matches!(d.exit_initialization_mode(), Ok(Success::Ok)));
+    let p = crate::model::Params {
+        contact: crate::model::params::Contact {
+            s_h: 1.0,
+            ..Default::default()
+        },
+        ..Default::default()
+    };
+    let statics = crate::model::StaticSolution::new(&p).unwrap();
+    let what = statics.implausible(&p);
+    assert!(
+        what.iter().any(|w| w.contains("contact.sH = 1e0")),
+        "{what:?}"
+    );
+}

@@ -100,7 +100,7 @@ pub fn remedies(p: &Params, budget: Duration) -> Vec<Remedy> {
         })
         .collect();
     changed.sort_by(|a, b| b.1.total_cmp(&a.1));
-    let solves = |q: &Params| q.validate().is_ok() && Spectrum::solve(q).is_ok();
+    let solves = |q: &Params| q.validate_ranges().is_ok() && Spectrum::solve(q).is_ok();
     let mut out = Vec::new();
     for (k, _) in changed {
         if start.elapsed() > budget {
@@ -147,7 +147,7 @@ pub fn jointly(p: &Params, budget: Duration) -> Option<Vec<Remedy>> {
             q.with_value(k, between(d.value(k).0, p.value(k).0, t))
         })
     };
-    let solves = |q: &Params| q.validate().is_ok() && Spectrum::solve(q).is_ok();
+    let solves = |q: &Params| q.validate_ranges().is_ok() && Spectrum::solve(q).is_ok();
     if !solves(&at(0.0)) {
         return None;
     }
@@ -227,18 +227,18 @@ mod tests {
         assert!(describe(&r).contains("track.k up to"));
     }
 
-    /// Both wheelsets a thousand times too light: neither alone moved back helps, both together
-    /// do; the FMU's and the tool's message then names both with values that solve.
+    /// Both wheelsets 130 times too light (10 kg, the end of their range): neither alone moved
+    /// back helps, both together do; the message then names both with values that solve.
     #[test]
     fn parameters_that_fail_only_together_are_moved_together() {
         let mut p = Params::default();
-        p.vehicle.m1 = 1.3;
-        p.vehicle.m2 = 1.3;
+        p.vehicle.m1 = 10.0;
+        p.vehicle.m2 = 10.0;
         let e = Spectrum::solve(&p).expect_err("too light wheelsets fail");
         let together = jointly(&p, Duration::from_secs(5)).expect("the defaults solve");
         let mut q = p;
         for r in &together {
-            assert!(r.works > 1.3 && r.works < 1300.0, "{r:?}");
+            assert!(r.works > 10.0 && r.works < 1300.0, "{r:?}");
             q = q.with_value(
                 Params::names().iter().position(|n| *n == r.name).unwrap(),
                 r.works,

@@ -141,33 +141,6 @@ impl Default for Params {
     }
 }
 
-/// What a parameter may take.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
-enum Range {
-    Positive,
-    NonNegative,
-    Finite,
-}
-
-impl Range {
-    fn allowed(self, unit: &str) -> String {
-        match self {
-            Range::Positive => format!("a finite number > 0 [{unit}]"),
-            Range::NonNegative => format!("a finite number >= 0 [{unit}]"),
-            Range::Finite => format!("a finite number [{unit}]"),
-        }
-    }
-
-    fn admits(self, x: f64) -> bool {
-        x.is_finite()
-            && match self {
-                Range::Positive => x > 0.0,
-                Range::NonNegative => x >= 0.0,
-                Range::Finite => true,
-            }
-    }
-}
-
 impl Params {
     /// Reads a parameter file (JSON, layout in the module docs).
     pub fn from_json(text: &str) -> Result<Params, ModelError> {
@@ -176,34 +149,64 @@ impl Params {
         })
     }
 
-    /// Every parameter with its FMU name, value, admissible range and unit, in the order of
-    /// the paper's vector **p** followed by g.
-    fn entries(&self) -> [(&'static str, f64, Range, &'static str); 22] {
-        use Range::*;
+    /// Every parameter with its FMU name, value and unit, in the order of the paper's vector
+    /// **p** followed by g.
+    fn entries(&self) -> [(&'static str, f64, &'static str); 22] {
         let (t, c, s) = (&self.track, &self.vehicle, &self.contact);
         [
-            ("track.rho", t.rho, Positive, "kg/m3"),
-            ("track.A", t.area, Positive, "m2"),
-            ("track.I", t.inertia, Positive, "m4"),
-            ("track.E", t.young, Positive, "Pa"),
-            ("track.s", t.s, Positive, "N/m2"),
-            ("track.k", t.k, NonNegative, "N.s/m2"),
-            ("vehicle.l1", c.l1, Positive, "m"),
-            ("vehicle.l2", c.l2, Positive, "m"),
-            ("vehicle.h", c.h, Finite, "m"),
-            ("vehicle.m1", c.m1, Positive, "kg"),
-            ("vehicle.m2", c.m2, Positive, "kg"),
-            ("vehicle.m", c.m, Positive, "kg"),
-            ("vehicle.Theta", c.theta, Positive, "kg.m2"),
-            ("vehicle.s1", c.s1, Positive, "N/m"),
-            ("vehicle.s2", c.s2, Positive, "N/m"),
-            ("vehicle.k1", c.k1, NonNegative, "N.s/m"),
-            ("vehicle.k2", c.k2, NonNegative, "N.s/m"),
-            ("vehicle.a", c.a, NonNegative, "N.s2/m2"),
-            ("contact.sH", s.s_h, Positive, "N/m"),
-            ("contact.kH", s.k_h, NonNegative, "N.s/m"),
-            ("v", self.v, NonNegative, "m/s"),
-            ("g", self.g, Finite, "m/s2"),
+            ("track.rho", t.rho, "kg/m3"),
+            ("track.A", t.area, "m2"),
+            ("track.I", t.inertia, "m4"),
+            ("track.E", t.young, "Pa"),
+            ("track.s", t.s, "N/m2"),
+            ("track.k", t.k, "N.s/m2"),
+            ("vehicle.l1", c.l1, "m"),
+            ("vehicle.l2", c.l2, "m"),
+            ("vehicle.h", c.h, "m"),
+            ("vehicle.m1", c.m1, "kg"),
+            ("vehicle.m2", c.m2, "kg"),
+            ("vehicle.m", c.m, "kg"),
+            ("vehicle.Theta", c.theta, "kg.m2"),
+            ("vehicle.s1", c.s1, "N/m"),
+            ("vehicle.s2", c.s2, "N/m"),
+            ("vehicle.k1", c.k1, "N.s/m"),
+            ("vehicle.k2", c.k2, "N.s/m"),
+            ("vehicle.a", c.a, "N.s2/m2"),
+            ("contact.sH", s.s_h, "N/m"),
+            ("contact.kH", s.k_h, "N.s/m"),
+            ("v", self.v, "m/s"),
+            ("g", self.g, "m/s2"),
+        ]
+    }
+
+    /// The documented range [lo, hi] of each parameter (in the order of [`Params::names`]),
+    /// checked by [`Params::validate`]: wide enough for any vehicle and track this model
+    /// describes (docs/model.md, "Parameter ranges"), narrow enough to keep the solver's work
+    /// bounded (`examples/range_edges.rs`).
+    pub fn ranges() -> [(f64, f64); 22] {
+        [
+            (500.0, 5e4),    // track.rho [kg/m3]
+            (1e-4, 0.5),     // track.A [m2]
+            (1e-7, 1e-2),    // track.I [m4]
+            (1e9, 1e12),     // track.E [Pa]
+            (1e5, 5e9),      // track.s [N/m2]
+            (0.0, 5e6),      // track.k [N s/m2]
+            (0.2, 50.0),     // vehicle.l1 [m]
+            (0.2, 50.0),     // vehicle.l2 [m]
+            (-20.0, 20.0),   // vehicle.h [m]
+            (10.0, 1e5),     // vehicle.m1 [kg]
+            (10.0, 1e5),     // vehicle.m2 [kg]
+            (100.0, 1e6),    // vehicle.m [kg]
+            (10.0, 1e8),     // vehicle.Theta [kg m2]
+            (1e3, 1e9),      // vehicle.s1 [N/m]
+            (1e3, 1e9),      // vehicle.s2 [N/m]
+            (0.0, 1e7),      // vehicle.k1 [N s/m]
+            (0.0, 1e7),      // vehicle.k2 [N s/m]
+            (0.0, 1e3),      // vehicle.a [N s2/m2]
+            (1.0, 1e12),     // contact.sH [N/m]
+            (0.0, 1e8),      // contact.kH [N s/m]
+            (0.0, 1e3),      // v [m/s]
+            (-100.0, 100.0), // g [m/s2]
         ]
     }
 
@@ -215,7 +218,7 @@ impl Params {
     /// Parameter `k` (in the order of [`Params::names`]) and its unit.
     pub fn value(&self, k: usize) -> (f64, &'static str) {
         let e = self.entries()[k];
-        (e.1, e.3)
+        (e.1, e.2)
     }
 
     /// The parameter set with parameter `k` (in the order of [`Params::names`]) set to `x`.
@@ -255,12 +258,21 @@ impl Params {
     /// refused: P(lambda) then has purely imaginary roots and no decaying Green's function exists.
     /// Supercritical speeds with damping are valid (the spectrum may then report instability).
     pub fn validate(&self) -> Result<(), ModelError> {
-        for (name, value, range, unit) in self.entries() {
-            if !range.admits(value) {
+        // The sign each parameter must have is that of its documented range's lower end (the
+        // mathematical model needs no more; the limit tests go far beyond the ranges).
+        for ((name, value, unit), (lo, _)) in self.entries().into_iter().zip(Params::ranges()) {
+            let (admits, allowed) = if lo > 0.0 {
+                (value > 0.0, "a finite number > 0")
+            } else if lo == 0.0 {
+                (value >= 0.0, "a finite number >= 0")
+            } else {
+                (true, "a finite number")
+            };
+            if !(value.is_finite() && admits) {
                 return Err(ModelError::InvalidParameter {
                     name,
                     value,
-                    allowed: range.allowed(unit),
+                    allowed: format!("{allowed} [{unit}]"),
                 });
             }
         }
@@ -276,6 +288,22 @@ impl Params {
             });
         }
         Ok(())
+    }
+
+    /// [`Params::validate`] and every parameter within its documented range
+    /// ([`Params::ranges`]): what the FMU and the command-line tool accept. The error names the
+    /// parameter, its value and the range.
+    pub fn validate_ranges(&self) -> Result<(), ModelError> {
+        for ((name, value, unit), (lo, hi)) in self.entries().into_iter().zip(Params::ranges()) {
+            if !(value.is_finite() && (lo..=hi).contains(&value)) {
+                return Err(ModelError::InvalidParameter {
+                    name,
+                    value,
+                    allowed: format!("{lo:e} to {hi:e} [{unit}]"),
+                });
+            }
+        }
+        self.validate()
     }
 
     /// Bending stiffness I E [N m^2].
@@ -400,6 +428,11 @@ mod tests {
             msg.contains("vehicle.m1") && msg.contains("-5") && msg.contains("> 0"),
             "{msg}"
         );
+        let msg = p.validate_ranges().unwrap_err().to_string();
+        assert!(
+            msg.contains("vehicle.m1") && msg.contains("1e1 to 1e5 [kg]"),
+            "{msg}"
+        );
 
         let mut p = Params::default();
         p.track.k = f64::NAN;
@@ -409,6 +442,38 @@ mod tests {
         let mut p = Params::default();
         p.vehicle.k2 = -1.0;
         assert!(p.validate().unwrap_err().to_string().contains(">= 0"));
+        assert!(p
+            .validate_ranges()
+            .unwrap_err()
+            .to_string()
+            .contains("0e0 to 1e7"));
+        // The values that hung the solver (issue 9): refused by their ranges at once.
+        for (k, x) in [
+            (19, f64::MAX),
+            (0, 7850e-12),
+            (4, 7e19),
+            (6, 1e100),
+            (9, 1e-300),
+            (11, 1e300),
+            (13, f64::MAX),
+            (18, 1e300),
+        ] {
+            let q = Params::default().with_value(k, x);
+            let msg = q.validate_ranges().unwrap_err().to_string();
+            assert!(
+                msg.contains(Params::names()[k]) && msg.contains(" to "),
+                "{msg}"
+            );
+        }
+        // The ends of every range are valid.
+        for (k, (lo, hi)) in Params::ranges().into_iter().enumerate() {
+            for x in [lo, hi] {
+                Params::default()
+                    .with_value(k, x)
+                    .validate_ranges()
+                    .unwrap();
+            }
+        }
     }
 
     #[test]

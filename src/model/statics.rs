@@ -68,6 +68,46 @@ impl StaticSolution {
         })
     }
 
+    /// What is physically implausible about this static state though the model is valid (a
+    /// warning for the user, not an error): a contact compression above 10 mm (the linearised
+    /// Hertzian contact compresses by about 0.05 mm), a rail deflection above 50 mm, a
+    /// suspension deflection above 0.5 m. Each names the parameters that set it.
+    pub fn implausible(&self, p: &Params) -> Vec<String> {
+        let mut out = Vec::new();
+        let s = [p.vehicle.s1, p.vehicle.s2];
+        for i in 0..2 {
+            let contact = (self.wheelset[i] - self.rail[i]).abs();
+            if contact > 0.01 {
+                out.push(format!(
+                    "the static contact compression under wheel {} is {:.3e} m (contact.sH = {:e} N/m): the linear contact is meant for a fraction of a millimetre",
+                    i + 1,
+                    contact,
+                    p.contact.s_h
+                ));
+            }
+            if self.rail[i].abs() > 0.05 {
+                out.push(format!(
+                    "the static rail deflection under wheel {} is {:.3e} m (track.s = {:e} N/m2, track.E I = {:e} N m2)",
+                    i + 1,
+                    self.rail[i],
+                    p.track.s,
+                    p.ei()
+                ));
+            }
+            let susp = self.suspension_force[i] / s[i];
+            if susp.abs() > 0.5 {
+                out.push(format!(
+                    "the static suspension deflection of wheelset {} is {:.3e} m (vehicle.s{} = {:e} N/m)",
+                    i + 1,
+                    susp,
+                    i + 1,
+                    s[i]
+                ));
+            }
+        }
+        out
+    }
+
     /// B(eta, 0), the static Green's function.
     pub fn green_value(&self, eta: f64) -> f64 {
         self.beam.green_value(eta).re
