@@ -1035,18 +1035,38 @@ pub fn lookup(name: &str) -> Option<(ScalarType, u32)> {
     table().lookup(name)
 }
 
+/// How far beyond a wheel the probe may be [m] (`Setup::validate`).
+pub const PROBE_REACH: f64 = 10.0;
+
 impl Setup {
     /// Validates the whole setup: the model parameters (with their own messages), the initial
     /// offsets, and the probe and sensor positions (finite).
     pub fn validate(&self) -> Result<(), crate::model::ModelError> {
         self.params.validate_ranges()?;
         self.initial.validate()?;
-        for (name, value) in [("probe.xi", self.probe_xi), ("sensor.x", self.sensor_x)] {
-            if !value.is_finite() {
+        // The probe within PROBE_REACH of a wheel (the forced response fits the rail there:
+        // farther, its waves need many more poles, docs/forced.md); the sensor anywhere on a
+        // line of 2000 km.
+        let l = &self.params.vehicle;
+        let probe = (-(l.l2 + PROBE_REACH), l.l1 + PROBE_REACH);
+        let sensor = (-1e6, 1e6);
+        for (name, value, (lo, hi), range) in [
+            (
+                "probe.xi",
+                self.probe_xi,
+                probe,
+                format!(
+                    "-(vehicle.l2 + {PROBE_REACH}) to vehicle.l1 + {PROBE_REACH} = {:e} to {:e} [m] (within {PROBE_REACH} m of a wheel)",
+                    probe.0, probe.1
+                ),
+            ),
+            ("sensor.x", self.sensor_x, sensor, "-1e6 to 1e6 [m]".into()),
+        ] {
+            if !(value.is_finite() && (lo..=hi).contains(&value)) {
                 return Err(crate::model::ModelError::InvalidParameter {
                     name,
                     value,
-                    allowed: "a finite number [m]".into(),
+                    allowed: range,
                 });
             }
         }

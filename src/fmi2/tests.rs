@@ -513,3 +513,29 @@ fn physically_implausible_parameters_warn() {
         "{what:?}"
     );
 }
+
+/// probe.xi within 10 m of a wheel and sensor.x within 1000 km: beyond, refused at once with
+/// the range (probe.xi = -1e300 made a restore re-solve for 6 s, found by the fuzz; at 50 m
+/// from the vehicle the forced response's fit takes 2 s and misses its bound).
+#[test]
+fn probe_and_sensor_positions_have_ranges() {
+    for (name, x) in [("probe.xi", -1e300), ("probe.xi", 14.6), ("sensor.x", 2e6)] {
+        let mut i = instance::<TrackVehicle>();
+        set_reals(&mut i, &[(name, x)]).unwrap();
+        i.setup_experiment(0.0, None).unwrap();
+        i.enter_initialization_mode().unwrap();
+        let t = std::time::Instant::now();
+        let m = message(i.exit_initialization_mode());
+        assert!(
+            t.elapsed().as_secs_f64() < 0.1,
+            "{name} = {x}: {:?}",
+            t.elapsed()
+        );
+        assert!(m.contains(name) && m.contains(" to "), "{m}");
+    }
+    let mut i = instance::<TrackVehicle>();
+    set_reals(&mut i, &[("probe.xi", 14.5), ("sensor.x", -1e6)]).unwrap();
+    i.setup_experiment(0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
+    assert!(i.exit_initialization_mode().is_ok());
+}
