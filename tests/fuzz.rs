@@ -188,7 +188,7 @@ fn sequence(rng: &mut Rng, calls: usize, found: &mut Findings) {
                 2 => {
                     status = fmi2ExitInitializationMode(c);
                 }
-                3 | 4 => {
+                3..=4 => {
                     let n = 1 + rng.below(3);
                     let mut vrs = Vec::new();
                     let mut xs = Vec::new();
@@ -204,7 +204,7 @@ fn sequence(rng: &mut Rng, calls: usize, found: &mut Findings) {
                     label = format!("fmi2SetReal {vrs:?} {xs:?}");
                     status = fmi2SetReal(c, vrs.as_ptr(), n, xs.as_ptr());
                 }
-                5 | 6 | 7 => {
+                5..=7 => {
                     let ccp = if rng.chance(0.85) {
                         let mut t = 0.0;
                         fmi2GetRealStatus(c, fmi2StatusKind_fmi2LastSuccessfulTime, &mut t);
@@ -219,7 +219,7 @@ fn sequence(rng: &mut Rng, calls: usize, found: &mut Findings) {
                         found.steps_ok += 1;
                     }
                 }
-                8 | 9 => {
+                8..=9 => {
                     let mut y = vec![0.0; outputs.len()];
                     status = fmi2GetReal(c, outputs.as_ptr(), outputs.len(), y.as_mut_ptr());
                     if status == OK {
