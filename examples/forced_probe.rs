@@ -26,7 +26,7 @@ fn main() {
     for k in 0..sets {
         let mut p = Params::default();
         for j in 0..18 {
-            let (lo, hi) = if matches!(j, 0..=2 | 6..=12) {
+            let (lo, hi): (f64, f64) = if matches!(j, 0..=2 | 6..=12) {
                 (0.5, 2.0)
             } else {
                 (0.3, 3.0)
