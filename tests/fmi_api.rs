@@ -372,3 +372,51 @@ fn an_overflowing_step_is_discarded_with_the_status_functions_answering() {
         fmi2FreeInstance(c);
     }
 }
+
+/// Eight instances with different parameters and inputs on eight threads at once give, bit for
+/// bit, what the same eight give one after the other on one thread (no shared state between
+/// instances; the forced response's fit runs on a worker thread of its own at initialisation).
+#[test]
+fn eight_instances_on_eight_threads_equal_sequential_runs_bit_for_bit() {
+    fn run(k: usize) -> Vec<u64> {
+        let cb = callbacks();
+        let c = instantiate(&cb);
+        let names: Vec<&str> = REALS_NAMES.to_vec();
+        assert_eq!(set(c, "v", 10.0 + 15.0 * k as f64), OK);
+        assert_eq!(set(c, "track.k", 4e4 + 1e4 * k as f64), OK);
+        assert_eq!(set(c, "initial.z1", 1e-3 * k as f64), OK);
+        let mut out = Vec::new();
+        // SAFETY: a live instance used by this thread only.
+        unsafe {
+            assert_eq!(fmi2EnterInitializationMode(c), OK);
+            assert_eq!(fmi2ExitInitializationMode(c), OK);
+            let mut t = 0.0;
+            for n in 0..400 {
+                if n == 100 {
+                    assert_eq!(set(c, "irregularity1.r", 1e-4 * (k + 1) as f64), OK);
+                }
+                assert_eq!(fmi2DoStep(c, t, 1e-3, 1), OK);
+                t += 1e-3;
+                for name in &names {
+                    out.push(get(c, name).to_bits());
+                }
+            }
+            fmi2FreeInstance(c);
+        }
+        out
+    }
+    let sequential: Vec<Vec<u64>> = (0..8).map(run).collect();
+    let threads: Vec<_> = (0..8).map(|k| std::thread::spawn(move || run(k))).collect();
+    for (k, h) in threads.into_iter().enumerate() {
+        assert!(h.join().unwrap() == sequential[k], "instance {k} differs");
+    }
+}
+
+const REALS_NAMES: [&str; 6] = [
+    "carbody.z",
+    "wheelset1.Z_dot",
+    "contact1.F",
+    "contact2.F",
+    "rail.z_probe",
+    "carbody.psi_ddot",
+];
