@@ -95,6 +95,7 @@ fn stepping(c: &mut Criterion) {
 /// input ramping and every output read.
 fn forced(c: &mut Criterion) {
     use trackvehicle::model::forced::realization::OUTPUTS;
+    use trackvehicle::model::forced::stepper::Inputs;
     use trackvehicle::model::forced::ForcedResponse;
     let p = Params::default();
     let mut g = c.benchmark_group("forced");
@@ -118,14 +119,16 @@ fn forced(c: &mut Criterion) {
     }
     let forced = ForcedResponse::new(&p, 0.0, false).unwrap();
     let mut s = forced.model.quiet();
-    s.u = [1e-4, 2e-4, 10.0, 20.0, 30.0, 40.0];
-    s.u_dot = [1e-3, -1e-3, 1.0, -1.0, 2.0, -2.0];
+    let mut inputs = Inputs {
+        u: [1e-4, 2e-4, 10.0, 20.0, 30.0, 40.0],
+        u_dot: [1e-3, -1e-3, 1.0, -1.0, 2.0, -2.0],
+    };
     g.bench_function("step, all inputs ramping, all outputs", |b| {
         b.iter(|| {
-            forced.model.step(&mut s, black_box(1e-3));
+            forced.model.step(&mut s, &mut inputs, black_box(1e-3));
             let mut y = [0.0; OUTPUTS];
-            forced.model.outputs_into(&s, &mut y);
-            s.u = [1e-4, 2e-4, 10.0, 20.0, 30.0, 40.0];
+            forced.model.outputs_into(&s, &inputs, &mut y);
+            inputs.u = [1e-4, 2e-4, 10.0, 20.0, 30.0, 40.0];
             black_box(y)
         })
     });

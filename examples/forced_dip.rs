@@ -1,6 +1,7 @@
 //! The cosine dip (1 mm deep, 1 m long, 30 m/s) through the forced model and the
 //! finite-element solver, as CSV for docs/img/forced-dip.png (scripts/docs-plots).
 
+use trackvehicle::model::forced::stepper::Inputs;
 use trackvehicle::model::forced::{ForcedResponse, Input, INPUTS};
 use trackvehicle::model::{Channel, InitialOffsets, Params, StaticSolution};
 use trackvehicle::reference::fe::{simulate, FeConfig, FeStart};
@@ -36,17 +37,18 @@ fn main() {
         u
     };
     let mut s = forced.model.quiet();
+    let mut inputs = Inputs::default();
     println!("time,fe_F1,model_F1,fe_F2,model_F2,fe_z_ddot,model_z_ddot");
     for (n, sample) in fe.samples.iter().enumerate() {
         if n > 0 {
             let (a, b) = (input((n - 1) as f64 * dt), input(n as f64 * dt));
-            s.u = a;
+            inputs.u = a;
             for i in 0..INPUTS {
-                s.u_dot[i] = (b[i] - a[i]) / dt;
+                inputs.u_dot[i] = (b[i] - a[i]) / dt;
             }
-            forced.model.step(&mut s, dt);
+            forced.model.step(&mut s, &mut inputs, dt);
         }
-        let m = |c: Channel| forced.model.output(&s, c.index());
+        let m = |c: Channel| forced.model.output(&s, &inputs, c.index());
         println!(
             "{},{},{},{},{},{},{}",
             sample.t,

@@ -14,6 +14,7 @@ use std::time::Instant;
 use trackvehicle::model::forced::accuracy::{log_grid, worst_error};
 use trackvehicle::model::forced::continuum::{fit_beam, FitSettings};
 use trackvehicle::model::forced::realization::OUTPUTS;
+use trackvehicle::model::forced::stepper::Inputs;
 use trackvehicle::model::forced::ForcedResponse;
 use trackvehicle::model::Params;
 
@@ -131,11 +132,13 @@ fn main() {
                 for _ in 0..20 {
                     let t = Instant::now();
                     for _ in 0..200 {
-                        s.u = [1e-4, 2e-4, 10.0, 20.0, 30.0, 40.0];
-                        s.u_dot = [1e-3, -1e-3, 1.0, -1.0, 2.0, -2.0];
-                        f.model.step(&mut s, 1e-3);
+                        let mut inputs = Inputs {
+                            u: [1e-4, 2e-4, 10.0, 20.0, 30.0, 40.0],
+                            u_dot: [1e-3, -1e-3, 1.0, -1.0, 2.0, -2.0],
+                        };
+                        f.model.step(&mut s, &mut inputs, 1e-3);
                         let mut y = [0.0; OUTPUTS];
-                        f.model.outputs_into(&s, &mut y);
+                        f.model.outputs_into(&s, &inputs, &mut y);
                         std::hint::black_box(y);
                     }
                     step_ns = step_ns.min(t.elapsed().as_secs_f64() * 1e9 / 200.0);

@@ -11,7 +11,7 @@ use crate::fmu::{
 };
 use crate::model::forced::continuum::FitSettings;
 use crate::model::forced::realization::{OUTPUTS, PROBE};
-use crate::model::forced::stepper::ForcedState;
+use crate::model::forced::stepper::{ForcedState, Inputs};
 use crate::model::forced::{ForcedResponse, INPUTS};
 use crate::model::{
     FreeResponse, InitialOffsets, ModalState, ModelError, Outputs, RailRow, RawModalState,
@@ -32,7 +32,7 @@ pub struct Solved {
     /// The forced response (src/model/forced), or why it could not be formed: then the
     /// inputs must stay zero.
     pub forced: Result<Box<ForcedResponse>, String>,
-    /// Its state; the inputs and their rates live in it once the model is solved.
+    /// Its state: the modal amplitudes (the inputs are `TrackVehicle::inputs`).
     pub drive: Option<ForcedState>,
     outputs: Outputs,
     forced_probe: f64,
@@ -66,31 +66,30 @@ impl Solved {
     /// The forced part at the release: at rest (the paper's problem) or at the offsets with
     /// the rail in its static bowl (initial.rail_static), with the inputs' start values (a
     /// rail irregularity present from the start is no impulse).
-    fn start_drive(&mut self, inputs: [f64; INPUTS], rates: [f64; INPUTS]) {
+    fn start_drive(&mut self, inputs: &Inputs) {
         if let (Ok(f), Some(d)) = (&self.forced, self.drive.as_mut()) {
             let offsets = if self.setup.rail_static {
                 self.setup.initial
             } else {
                 InitialOffsets::default()
             };
-            *d = f.release_from_static_bowl(&offsets, inputs);
-            d.u_dot = rates;
+            *d = f.release_from_static_bowl(&offsets, inputs.u);
         }
         self.outputs_fresh = false;
     }
 
     /// The two contact forces at the state's time, from the outputs (formed if not yet).
-    fn contact_forces(&mut self) -> [f64; 2] {
+    fn contact_forces(&mut self, inputs: &Inputs) -> [f64; 2] {
         use crate::model::Channel;
         if !self.outputs_fresh {
-            self.refresh();
+            self.refresh(inputs);
         }
         [Channel::Contact1F, Channel::Contact2F].map(|c| self.outputs.0[c.index()])
     }
 
     /// Updates contact_i.lost; logs each new loss of contact once (fmi2Warning).
-    fn watch_contacts(&mut self, log: &dyn LogSink) -> Status {
-        let f = self.contact_forces();
+    fn watch_contacts(&mut self, log: &dyn LogSink, inputs: &Inputs) -> Status {
+        let f = self.contact_forces(inputs);
         let mut status = Status::Ok;
         for i in 0..2 {
             let lost = f[i] < 0.0;
@@ -114,13 +113,13 @@ impl Solved {
     }
 
     /// Forms every output at the state's time: the free response plus the forced part.
-    fn refresh(&mut self) {
+    fn refresh(&mut self, inputs: &Inputs) {
         self.response.outputs_into(&self.modal, &mut self.outputs);
         self.forced_probe = 0.0;
         if let (Ok(f), Some(d)) = (&self.forced, &self.drive) {
-            if !d.is_quiet() {
+            if !d.is_quiet(inputs) {
                 let mut y = [0.0; OUTPUTS];
-                f.model.outputs_into(d, &mut y);
+                f.model.outputs_into(d, inputs, &mut y);
                 for (o, yo) in self.outputs.0.iter_mut().zip(&y) {
                     *o += yo;
                 }
@@ -181,7 +180,7 @@ fn solve(setup: &Setup) -> Result<Solved, ModelError> {
         }
     }
     let mut solved = Solved::new(*setup, response, modal, forced);
-    solved.start_drive([0.0; INPUTS], [0.0; INPUTS]);
+    solved.start_drive(&Inputs::default());
     Ok(solved)
 }
 
@@ -200,10 +199,9 @@ pub struct Saved {
 /// The FMU's model: what the glue of `src/fmi2` instantiates.
 pub struct TrackVehicle {
     setup: Setup,
-    /// The inputs and their rates as set before the model is solved (afterwards they live in
-    /// the forced state).
-    inputs: [f64; INPUTS],
-    input_rates: [f64; INPUTS],
+    /// The inputs and their rates at the state's time: their one owner (the forced state holds
+    /// amplitudes only; a step along the rates advances them).
+    inputs: Inputs,
     solved: Option<Solved>,
     /// Why the model could not be solved, if it could not.
     unsolvable: Option<String>,
@@ -229,7 +227,7 @@ impl TrackVehicle {
             })?;
             self.unsolvable = None;
             let mut solved = solved;
-            solved.start_drive(self.inputs, self.input_rates);
+            solved.start_drive(&self.inputs);
             self.solved = Some(solved);
         }
         self.solved
@@ -245,7 +243,7 @@ impl TrackVehicle {
         }
         if let Some(s) = self.solved.as_mut() {
             if !s.outputs_fresh {
-                s.refresh();
+                s.refresh(&self.inputs);
             }
         }
         match &self.solved {
@@ -280,7 +278,7 @@ impl TrackVehicle {
             )
         });
         if !needs_model {
-            let (u, _) = self.inputs_now();
+            let u = self.inputs.u;
             for (o, a) in out.iter_mut().zip(rows) {
                 match a {
                     Access::Setup { get, .. } => *o = get(&self.setup),
@@ -291,7 +289,7 @@ impl TrackVehicle {
             }
             return Ok(());
         }
-        let (u, _) = self.inputs_now();
+        let u = self.inputs.u;
         let view = self.view(state)?;
         for (o, a) in out.iter_mut().zip(rows) {
             *o = match *a {
@@ -308,32 +306,19 @@ impl TrackVehicle {
         Ok(())
     }
 
-    /// The inputs and their rates at the current time.
-    fn inputs_now(&self) -> ([f64; INPUTS], [f64; INPUTS]) {
-        match self.solved.as_ref().and_then(|s| s.drive.as_ref()) {
-            Some(d) => (d.u, d.u_dot),
-            None => (self.inputs, self.input_rates),
-        }
-    }
-
     /// Sets input i's value (`rate` false) or rate.
     fn set_input(&mut self, i: usize, x: f64, rate: bool) {
-        let target = |u: &mut [f64; INPUTS], r: &mut [f64; INPUTS]| {
-            if rate {
-                r[i] = x;
-            } else {
-                u[i] = x;
-            }
-        };
-        target(&mut self.inputs, &mut self.input_rates);
+        if rate {
+            self.inputs.u_dot[i] = x;
+        } else {
+            self.inputs.u[i] = x;
+        }
         if let Some(s) = self.solved.as_mut() {
             if !self.released {
                 // Initialization Mode: the release is made again with the inputs as they are
                 // now, as fmi2ExitInitializationMode will make it (no impulse of the contact
                 // damper: the inputs are there from the start).
-                s.start_drive(self.inputs, self.input_rates);
-            } else if let Some(d) = s.drive.as_mut() {
-                target(&mut d.u, &mut d.u_dot);
+                s.start_drive(&self.inputs);
             }
             s.outputs_fresh = false;
         }
@@ -405,8 +390,7 @@ impl FmuModel for TrackVehicle {
     fn new() -> TrackVehicle {
         TrackVehicle {
             setup: Setup::default(),
-            inputs: [0.0; INPUTS],
-            input_rates: [0.0; INPUTS],
+            inputs: Inputs::default(),
             solved: None,
             unsolvable: None,
             released: false,
@@ -415,11 +399,10 @@ impl FmuModel for TrackVehicle {
 
     fn exit_initialization(&mut self, log: &dyn LogSink) -> Result<Status, FmuError> {
         self.ensure_solved()?;
-        let (inputs, rates) = (self.inputs, self.input_rates);
         let mut status = Status::Ok;
         if let Some(s) = self.solved.as_mut() {
-            s.start_drive(inputs, rates);
-            status = s.watch_contacts(log);
+            s.start_drive(&self.inputs);
+            status = s.watch_contacts(log, &self.inputs);
         }
         self.released = true;
         self.log_spectrum(log);
@@ -506,33 +489,25 @@ impl FmuModel for TrackVehicle {
             e => model_error(e),
         };
         // A ramp must end within the input's range.
-        if let Some(d) = solved.drive.as_ref() {
-            for i in crate::model::forced::Input::ALL {
-                let k = i.index();
-                if d.u_dot[k] != 0.0 {
-                    i.check(d.u[k] + h * d.u_dot[k], false).map_err(|what| {
-                        FmuError::InvalidArgument {
-                            function: "fmi2DoStep",
-                            what: format!("the input's ramp would end at {what}"),
-                            allowed: "a step within which every ramp stays in its input's range"
-                                .into(),
-                        }
+        let inputs = &mut self.inputs;
+        for i in crate::model::forced::Input::ALL {
+            let k = i.index();
+            if inputs.u_dot[k] != 0.0 {
+                i.check(inputs.u[k] + h * inputs.u_dot[k], false)
+                    .map_err(|what| FmuError::InvalidArgument {
+                        function: "fmi2DoStep",
+                        what: format!("the input's ramp would end at {what}"),
+                        allowed: "a step within which every ramp stays in its input's range".into(),
                     })?;
-                }
             }
         }
         solved.modal.check_step(h).map_err(step_failed)?;
         if let (Ok(f), Some(d)) = (&solved.forced, solved.drive.as_mut()) {
-            if !d.is_quiet() {
-                f.model.check_step(d, h).map_err(step_failed)?;
-                f.model.step(d, h);
+            if !d.is_quiet(inputs) {
+                f.model.check_step(d, inputs, h).map_err(step_failed)?;
+                f.model.step(d, inputs, h);
             }
-        } else if self
-            .inputs
-            .iter()
-            .chain(&self.input_rates)
-            .any(|x| *x != 0.0)
-        {
+        } else if !inputs.is_zero() {
             let why = solved.forced.as_ref().err().cloned().unwrap_or_default();
             return Err(FmuError::Model(format!(
                 "fmi2DoStep: the inputs are not zero but the forced response is not available: {why}"
@@ -541,7 +516,7 @@ impl FmuModel for TrackVehicle {
         // (Checked above: it cannot fail now.)
         solved.modal.step(h).map_err(step_failed)?;
         solved.outputs_fresh = false;
-        Ok(solved.watch_contacts(log))
+        Ok(solved.watch_contacts(log, inputs))
     }
 
     fn get_real(
@@ -584,7 +559,7 @@ impl FmuModel for TrackVehicle {
                 Access::Lost(i) => self
                     .solved
                     .as_mut()
-                    .is_some_and(|s| s.contact_forces()[*i] < 0.0),
+                    .is_some_and(|s| s.contact_forces(&self.inputs)[*i] < 0.0),
                 _ => false,
             };
         }
@@ -658,7 +633,7 @@ impl FmuModel for TrackVehicle {
     /// The modal state once the model runs (not in Instantiated or InitializationMode), the
     /// inputs and their rates, and the forced response's modal amplitudes.
     fn save(&self, state: FmiState) -> Saved {
-        let (inputs, rates) = self.inputs_now();
+        let (inputs, rates) = (self.inputs.u, self.inputs.u_dot);
         let running = self
             .solved
             .as_ref()
@@ -775,8 +750,10 @@ impl FmuModel for TrackVehicle {
                 state.name()
             )));
         }
-        self.inputs = saved.inputs;
-        self.input_rates = saved.rates;
+        let inputs = Inputs {
+            u: saved.inputs,
+            u_dot: saved.rates,
+        };
         self.solved = match &saved.modal {
             None => None,
             Some(raw) => {
@@ -805,8 +782,6 @@ impl FmuModel for TrackVehicle {
                         for (k, z) in saved.forced.iter().enumerate() {
                             d.set_zeta(k, num_complex::Complex64::new(z[0], z[1]));
                         }
-                        d.u = saved.inputs;
-                        d.u_dot = saved.rates;
                     }
                     None if !saved.forced.is_empty() => {
                         return Err(FmuError::Model(
@@ -815,10 +790,11 @@ impl FmuModel for TrackVehicle {
                     }
                     None => {}
                 }
-                solved.lost = solved.contact_forces().map(|f| f < 0.0);
+                solved.lost = solved.contact_forces(&inputs).map(|f| f < 0.0);
                 Some(solved)
             }
         };
+        self.inputs = inputs;
         self.released = state.is_running();
         self.unsolvable = None;
         Ok(())
@@ -844,8 +820,9 @@ impl FmuModel for TrackVehicle {
         let Some(s) = self.solved.as_ref() else {
             return Err(FmuError::Model("the model is not solved".into()));
         };
+        let inputs = &self.inputs;
         let forced = match (&s.forced, &s.drive) {
-            (Ok(f), Some(d)) if !d.is_quiet() => Some((f, d)),
+            (Ok(f), Some(d)) if !d.is_quiet(inputs) => Some((f, d)),
             _ => None,
         };
         for ((o, row), order) in out.iter_mut().zip(rows).zip(orders) {
@@ -853,11 +830,14 @@ impl FmuModel for TrackVehicle {
             *o = match row {
                 Access::Channel(c) => {
                     s.response.output_derivative(&s.modal, *c, n)
-                        + forced.map_or(0.0, |(f, d)| f.model.output_derivative(d, c.index(), n))
+                        + forced.map_or(0.0, |(f, d)| {
+                            f.model.output_derivative(d, inputs, c.index(), n)
+                        })
                 }
                 Access::Probe => {
                     s.probe.derivative(&s.modal, n)
-                        + forced.map_or(0.0, |(f, d)| f.model.output_derivative(d, PROBE, n))
+                        + forced
+                            .map_or(0.0, |(f, d)| f.model.output_derivative(d, inputs, PROBE, n))
                 }
                 Access::Sensor => {
                     let xi = s.setup.sensor_x - s.setup.params.v * s.modal.time();

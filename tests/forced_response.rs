@@ -7,6 +7,7 @@ use trackvehicle::model::forced::accuracy::{log_grid, worst_error, CHECKED};
 use trackvehicle::model::forced::continuum::FitSettings;
 use trackvehicle::model::forced::exact::ExactModel;
 use trackvehicle::model::forced::realization::PROBE;
+use trackvehicle::model::forced::stepper::Inputs;
 use trackvehicle::model::forced::{ForcedResponse, Input, INPUTS};
 use trackvehicle::model::{Channel, Params, StaticSolution};
 
@@ -130,12 +131,15 @@ fn constant_inputs_give_the_static_solution_under_those_loads() {
     }
     // And by stepping: 60 s at 1 ms with the inputs held reach it.
     let mut state = forced.model.quiet();
-    state.u = u;
+    let mut held = Inputs {
+        u,
+        ..Inputs::default()
+    };
     for _ in 0..60_000 {
-        forced.model.step(&mut state, 1e-3);
+        forced.model.step(&mut state, &mut held, 1e-3);
     }
     for (ch, value) in want {
-        let got = forced.model.output(&state, ch.index());
+        let got = forced.model.output(&state, &held, ch.index());
         assert!(
             (got - value).abs() < 1e-9 * value.abs(),
             "stepped {}: {got} vs {value}",
@@ -172,19 +176,20 @@ fn piecewise_linear_inputs_give_the_same_outputs_at_every_step_size() {
     let run = |per_knot: usize| -> Vec<Vec<f64>> {
         let h = 0.01 / per_knot as f64;
         let mut s = forced.model.quiet();
+        let mut inputs = Inputs::default();
         let mut out = Vec::new();
         for k in 0..knots.len() - 1 {
-            s.u = knots[k];
+            inputs.u = knots[k];
             for _ in 0..per_knot {
-                for (i, rate) in s.u_dot.iter_mut().enumerate() {
+                for (i, rate) in inputs.u_dot.iter_mut().enumerate() {
                     *rate = (knots[k + 1][i] - knots[k][i]) / 0.01;
                 }
-                forced.model.step(&mut s, h);
+                forced.model.step(&mut s, &mut inputs, h);
             }
             out.push(
                 CHECKED
                     .iter()
-                    .map(|c| forced.model.output(&s, c.index()))
+                    .map(|c| forced.model.output(&s, &inputs, c.index()))
                     .collect(),
             );
         }
@@ -288,16 +293,18 @@ fn outputs_at_once_equal_outputs_one_by_one() {
     use trackvehicle::model::forced::realization::OUTPUTS;
     let forced = ForcedResponse::new(&Params::default(), 0.0, false).expect("forced model");
     let mut s = forced.model.quiet();
-    s.u = [1e-3, -2e-3, 10.0, 20.0, -30.0, 40.0];
-    s.u_dot = [1e-2, 0.0, 0.0, 5.0, 0.0, -3.0];
+    let mut inputs = Inputs {
+        u: [1e-3, -2e-3, 10.0, 20.0, -30.0, 40.0],
+        u_dot: [1e-2, 0.0, 0.0, 5.0, 0.0, -3.0],
+    };
     for _ in 0..37 {
-        forced.model.step(&mut s, 7e-4);
+        forced.model.step(&mut s, &mut inputs, 7e-4);
     }
     let mut y = [0.0; OUTPUTS];
-    forced.model.outputs_into(&s, &mut y);
+    forced.model.outputs_into(&s, &inputs, &mut y);
     for (o, yo) in y.iter().enumerate() {
-        let one = forced.model.output(&s, o);
-        let scale = forced.model.output_scale(&s, o);
+        let one = forced.model.output(&s, &inputs, o);
+        let scale = forced.model.output_scale(&s, &inputs, o);
         assert!(
             (one - yo).abs() <= 1e-14 * scale,
             "{o}: {one} vs {yo} (scale {scale})"

@@ -2,6 +2,7 @@
 //! finite-element solver: a cosine dip under the wheels, and the physical release (the rail at
 //! rest in its static bowl, the vehicle offset).
 
+use trackvehicle::model::forced::stepper::Inputs;
 use trackvehicle::model::forced::{ForcedResponse, Input, INPUTS};
 use trackvehicle::model::{Channel, InitialOffsets, Params, StaticSolution};
 use trackvehicle::reference::fe::{simulate, FeConfig, FeStart, SmoothRail};
@@ -19,24 +20,27 @@ fn run_forced(
 ) -> Vec<Vec<f64>> {
     let mut s = start;
     let mut out = Vec::with_capacity(steps + 1);
-    s.u = input(0.0);
+    let mut inputs = Inputs {
+        u: input(0.0),
+        ..Inputs::default()
+    };
     out.push(
         channels
             .iter()
-            .map(|c| forced.model.output(&s, c.index()))
+            .map(|c| forced.model.output(&s, &inputs, c.index()))
             .collect(),
     );
     for n in 0..steps {
         let (a, b) = (input(n as f64 * h), input((n + 1) as f64 * h));
-        s.u = a;
+        inputs.u = a;
         for i in 0..INPUTS {
-            s.u_dot[i] = (b[i] - a[i]) / h;
+            inputs.u_dot[i] = (b[i] - a[i]) / h;
         }
-        forced.model.step(&mut s, h);
+        forced.model.step(&mut s, &mut inputs, h);
         out.push(
             channels
                 .iter()
-                .map(|c| forced.model.output(&s, c.index()))
+                .map(|c| forced.model.output(&s, &inputs, c.index()))
                 .collect(),
         );
     }
@@ -119,8 +123,13 @@ fn release_with_the_rail_in_its_static_bowl_matches_the_finite_element_solver() 
     let start = forced.release_from_static_bowl(&initial, [0.0; INPUTS]);
     // The start holds the offsets (z_i = z_0 - L_i psi at the carbody points), to the round-off
     // of the projection onto the modes and back (1.9e-15 m of 10 mm with the defaults' fit).
-    let z1 = forced.model.output(&start, Channel::CarbodyZ1.index());
-    let z2 = forced.model.output(&start, Channel::CarbodyZ2.index());
+    let none = Inputs::default();
+    let z1 = forced
+        .model
+        .output(&start, &none, Channel::CarbodyZ1.index());
+    let z2 = forced
+        .model
+        .output(&start, &none, Channel::CarbodyZ2.index());
     assert!(
         (z1 - initial.z1).abs() < 1e-14 && (z2 - initial.z2).abs() < 1e-14,
         "{z1} {z2}"

@@ -69,8 +69,30 @@ pub struct ForcedModel {
     growing: bool,
 }
 
-/// The forced part of the state: the modal amplitudes, the inputs (value and rate at the
-/// state's time) and the step factors of the last step size.
+/// The inputs at a state's time: values and rates (u(t) = u + u' (t - t_state) over a step).
+/// Their owner is the caller (the FMU model): the forced state holds the amplitudes only.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Inputs {
+    pub u: [f64; INPUTS],
+    pub u_dot: [f64; INPUTS],
+}
+
+impl Inputs {
+    /// Every value and rate zero.
+    pub fn is_zero(&self) -> bool {
+        self.u.iter().chain(&self.u_dot).all(|x| *x == 0.0)
+    }
+
+    /// The values after a step of h along the rates.
+    pub fn advance(&mut self, h: f64) {
+        for i in 0..INPUTS {
+            self.u[i] += h * self.u_dot[i];
+        }
+    }
+}
+
+/// The forced part of the state: the modal amplitudes and the step factors of the last step
+/// size (the inputs are the caller's, [`Inputs`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct ForcedState {
     /// Number of modes (the arrays below are padded to whole blocks of [`LANES`]).
@@ -80,8 +102,6 @@ pub struct ForcedState {
     zi: Vec<f64>,
     /// True while every amplitude is zero (the state at rest: nothing to step or sum).
     at_rest: bool,
-    pub u: [f64; INPUTS],
-    pub u_dot: [f64; INPUTS],
     /// The factors of the last step size.
     factors: Option<Factors>,
     /// The factors of the last step size computed in full: a step size within a few ulps of it
@@ -214,8 +234,8 @@ impl ForcedState {
 
 impl ForcedState {
     /// True when nothing is excited: the state is zero and so are the inputs.
-    pub fn is_quiet(&self) -> bool {
-        self.at_rest && self.u.iter().chain(&self.u_dot).all(|x| *x == 0.0)
+    pub fn is_quiet(&self, inputs: &Inputs) -> bool {
+        self.at_rest && inputs.is_zero()
     }
 }
 
@@ -386,8 +406,6 @@ impl ForcedModel {
             zr: vec![0.0; self.hot.padded],
             at_rest: true,
             zi: vec![0.0; self.hot.padded],
-            u: [0.0; INPUTS],
-            u_dot: [0.0; INPUTS],
             factors: None,
             base: None,
         }
@@ -403,7 +421,6 @@ impl ForcedModel {
         for (k, z) in zeta.iter().enumerate() {
             s.set_zeta(k, *z);
         }
-        s.u = u;
         s
     }
 
@@ -412,9 +429,18 @@ impl ForcedModel {
     /// factors formed for it; the state's amplitudes are not changed. Checked mode by mode only
     /// where a mode grows or an input is huge: otherwise every factor has modulus at most one
     /// and the amplitudes stay of the inputs' size.
-    pub fn check_step(&self, s: &mut ForcedState, h: f64) -> Result<(), ModelError> {
+    pub fn check_step(
+        &self,
+        s: &mut ForcedState,
+        inputs: &Inputs,
+        h: f64,
+    ) -> Result<(), ModelError> {
         self.prepare(s, h);
-        let huge = s.u.iter().chain(&s.u_dot).any(|x| x.abs() > 1e100);
+        let huge = inputs
+            .u
+            .iter()
+            .chain(&inputs.u_dot)
+            .any(|x| x.abs() > 1e100);
         if !self.growing && !huge {
             return Ok(());
         }
@@ -423,8 +449,8 @@ impl ForcedModel {
         };
         for k in 0..s.n {
             let [e, f1, f2] = f.get(k);
-            let bu: C64 = (0..INPUTS).map(|i| self.beta[k][i] * s.u[i]).sum();
-            let bud: C64 = (0..INPUTS).map(|i| self.beta[k][i] * s.u_dot[i]).sum();
+            let bu: C64 = (0..INPUTS).map(|i| self.beta[k][i] * inputs.u[i]).sum();
+            let bud: C64 = (0..INPUTS).map(|i| self.beta[k][i] * inputs.u_dot[i]).sum();
             let bound =
                 e.norm() * s.zeta(k).norm() + f1.norm() * bu.norm() + f2.norm() * bud.norm();
             let representable = bound < 1e300; // false for NaN too
@@ -456,34 +482,38 @@ impl ForcedModel {
         }
     }
 
-    /// Advances by h with the inputs linear over the step (u, u_dot of the state); the inputs
-    /// end at u + h u_dot. [`ForcedModel::check_step`] says beforehand whether the amplitudes
-    /// stay finite.
-    pub fn step(&self, s: &mut ForcedState, h: f64) {
+    /// Advances by h with the inputs linear over the step; the inputs end at u + h u_dot.
+    /// [`ForcedModel::check_step`] says beforehand whether the amplitudes stay finite.
+    pub fn step(&self, s: &mut ForcedState, inputs: &mut Inputs, h: f64) {
         self.prepare(s, h);
         let Some(f) = s.factors.as_ref() else {
             unreachable!("the factors were just formed")
         };
-        let drive = s.u.iter().any(|x| *x != 0.0);
-        let ramp = s.u_dot.iter().any(|x| *x != 0.0);
+        let drive = inputs.u.iter().any(|x| *x != 0.0);
+        let ramp = inputs.u_dot.iter().any(|x| *x != 0.0);
         if s.at_rest && !drive && !ramp {
             return;
         }
         kernels::step(
-            &self.hot, f, &mut s.zr, &mut s.zi, &s.u, &s.u_dot, drive, ramp,
+            &self.hot,
+            f,
+            &mut s.zr,
+            &mut s.zi,
+            &inputs.u,
+            &inputs.u_dot,
+            drive,
+            ramp,
         );
         // Without inputs the amplitudes decay until they are negligible (then zero, see the
         // kernel), and the state is at rest again; with inputs it is not.
         s.at_rest = !drive && !ramp && s.zr.iter().chain(&s.zi).all(|x| *x == 0.0);
         if ramp {
-            for i in 0..INPUTS {
-                s.u[i] += h * s.u_dot[i];
-            }
+            inputs.advance(h);
         }
     }
 
     /// Output `o` (a row of [`super::realization`]: a channel or the probe) of the forced part.
-    pub fn output(&self, s: &ForcedState, o: usize) -> f64 {
+    pub fn output(&self, s: &ForcedState, inputs: &Inputs, o: usize) -> f64 {
         let mut acc: f64 = (0..s.n)
             .map(|k| {
                 let c = self.out[o][k];
@@ -492,47 +522,54 @@ impl ForcedModel {
             .sum();
         let (d, d1) = (&self.d[o], &self.d1[o]);
         for i in 0..INPUTS {
-            acc += d[i] * s.u[i] + d1[i] * s.u_dot[i];
+            acc += d[i] * inputs.u[i] + d1[i] * inputs.u_dot[i];
         }
         acc
     }
 
     /// Sum of the magnitudes of the terms of output `o` (its rounding scale: two summation orders
     /// of the same terms differ by a few ulps of this, not of the output, where modes cancel).
-    pub fn output_scale(&self, s: &ForcedState, o: usize) -> f64 {
+    pub fn output_scale(&self, s: &ForcedState, inputs: &Inputs, o: usize) -> f64 {
         let mut acc = 0.0;
         for k in 0..self.lambda.len() {
             acc += self.out[o][k].norm() * s.zeta(k).norm();
         }
         for i in 0..INPUTS {
-            acc += (self.d[o][i] * s.u[i]).abs() + (self.d1[o][i] * s.u_dot[i]).abs();
+            acc += (self.d[o][i] * inputs.u[i]).abs() + (self.d1[o][i] * inputs.u_dot[i]).abs();
         }
         acc
     }
 
     /// Every output row of the forced part at once (the mode loop outside, the outputs inside:
     /// independent sums the compiler vectorises).
-    pub fn outputs_into(&self, s: &ForcedState, y: &mut [f64; OUTPUTS]) {
-        kernels::outputs(&self.hot, &s.zr[..s.n], &s.zi[..s.n], &s.u, &s.u_dot, y);
+    pub fn outputs_into(&self, s: &ForcedState, inputs: &Inputs, y: &mut [f64; OUTPUTS]) {
+        kernels::outputs(
+            &self.hot,
+            &s.zr[..s.n],
+            &s.zi[..s.n],
+            &inputs.u,
+            &inputs.u_dot,
+            y,
+        );
     }
 
     /// d^n y_o / dt^n for n = 1, 2 (inputs linear in time: u'' = 0).
-    pub fn output_derivative(&self, s: &ForcedState, o: usize, order: u32) -> f64 {
+    pub fn output_derivative(&self, s: &ForcedState, inputs: &Inputs, o: usize, order: u32) -> f64 {
         let row = &self.out[o];
         let mut acc = 0.0;
         for k in 0..self.lambda.len() {
             let b = &self.beta[k];
-            let bu: C64 = (0..INPUTS).map(|i| b[i] * s.u[i]).sum();
+            let bu: C64 = (0..INPUTS).map(|i| b[i] * inputs.u[i]).sum();
             let mut dz = self.lambda[k] * s.zeta(k) + bu;
             if order >= 2 {
-                let bu1: C64 = (0..INPUTS).map(|i| b[i] * s.u_dot[i]).sum();
+                let bu1: C64 = (0..INPUTS).map(|i| b[i] * inputs.u_dot[i]).sum();
                 dz = self.lambda[k] * dz + bu1;
             }
             acc += row[k].re * dz.re - row[k].im * dz.im;
         }
         if order == 1 {
             for i in 0..INPUTS {
-                acc += self.d[o][i] * s.u_dot[i];
+                acc += self.d[o][i] * inputs.u_dot[i];
             }
         }
         acc
@@ -613,9 +650,12 @@ mod tests {
             }
         }
         let mut s = m.quiet();
-        s.u = [1e-3, 0.0, 10.0, 0.0, 0.0, 5.0];
-        m.step(&mut s, h);
-        m.step(&mut s, h * (1.0 + 2.0 * f64::EPSILON));
+        let mut inputs = Inputs {
+            u: [1e-3, 0.0, 10.0, 0.0, 0.0, 5.0],
+            ..Inputs::default()
+        };
+        m.step(&mut s, &mut inputs, h);
+        m.step(&mut s, &mut inputs, h * (1.0 + 2.0 * f64::EPSILON));
         assert_eq!(
             s.base.as_ref().map(|f| f.h),
             Some(h),
@@ -638,21 +678,25 @@ mod tests {
                 C64::new(1e-4 * (k as f64 + 1.0).sin(), 1e-4 * (k as f64).cos()),
             );
         }
-        s.u = [1e-3, -2e-3, 10.0, 20.0, -30.0, 40.0];
-        s.u_dot = [1e-2, 0.0, 0.0, 5.0, 0.0, -3.0];
-        let before = s.clone();
+        let mut inputs = Inputs {
+            u: [1e-3, -2e-3, 10.0, 20.0, -30.0, 40.0],
+            u_dot: [1e-2, 0.0, 0.0, 5.0, 0.0, -3.0],
+        };
+        let (before, before_inputs) = (s.clone(), inputs);
         let h = 7e-4;
-        m.step(&mut s, h);
+        m.step(&mut s, &mut inputs, h);
         for k in 0..m.modes() {
             let z = m.lambda[k] * h;
-            let bu: C64 = (0..INPUTS).map(|i| m.beta[k][i] * before.u[i]).sum();
-            let bud: C64 = (0..INPUTS).map(|i| m.beta[k][i] * before.u_dot[i]).sum();
+            let bu: C64 = (0..INPUTS).map(|i| m.beta[k][i] * before_inputs.u[i]).sum();
+            let bud: C64 = (0..INPUTS)
+                .map(|i| m.beta[k][i] * before_inputs.u_dot[i])
+                .sum();
             let want = z.exp() * before.zeta(k) + h * phi1(z) * bu + h * h * phi2(z) * bud;
             let scale = before.zeta(k).norm() + (h * bu).norm() + (h * h * bud).norm();
             assert!((s.zeta(k) - want).norm() <= 1e-14 * scale, "mode {k}");
         }
         for i in 0..INPUTS {
-            assert_eq!(s.u[i], before.u[i] + h * before.u_dot[i]);
+            assert_eq!(inputs.u[i], before_inputs.u[i] + h * before_inputs.u_dot[i]);
         }
     }
 
@@ -663,13 +707,16 @@ mod tests {
         use crate::model::response::NEGLIGIBLE_AMPLITUDE;
         let m = default_model();
         let mut s = m.quiet();
-        s.u = [1e-3, -2e-3, 10.0, 20.0, -30.0, 40.0];
-        m.step(&mut s, 1e-3);
-        s.u = [0.0; INPUTS];
-        assert!(!s.is_quiet());
+        let mut inputs = Inputs {
+            u: [1e-3, -2e-3, 10.0, 20.0, -30.0, 40.0],
+            ..Inputs::default()
+        };
+        m.step(&mut s, &mut inputs, 1e-3);
+        inputs.u = [0.0; INPUTS];
+        assert!(!s.is_quiet(&inputs));
         let mut k = 0;
-        while !s.is_quiet() {
-            m.step(&mut s, 0.05);
+        while !s.is_quiet(&inputs) {
+            m.step(&mut s, &mut inputs, 0.05);
             for part in s.zr.iter().chain(&s.zi) {
                 assert!(
                     *part == 0.0 || part.abs() >= NEGLIGIBLE_AMPLITUDE,
