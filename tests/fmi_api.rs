@@ -2,36 +2,22 @@
 //! sequence against the core, FMU states, and misuse (every misuse returns fmi2Error and the
 //! process survives). The Python tests drive the same binary through fmpy and libcosim.
 
+mod common;
+
 use std::ffi::{c_char, CString};
 use std::ptr::{null, null_mut};
 
+use common::c_api::{callbacks, get, vr};
 use trackvehicle::description::instantiation_token;
 use trackvehicle::fmi2::exports::*;
 use trackvehicle::model::{Channel, FreeResponse, InitialOffsets, Params};
 use trackvehicle::track_vehicle::TrackVehicle;
-use trackvehicle::variables::{lookup, ScalarType, REALS};
+use trackvehicle::variables::REALS;
 
 use trackvehicle::fmi2::bindings::{
     fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Status_fmi2Error as ERROR,
     fmi2Status_fmi2OK as OK, fmi2Status_fmi2Warning as WARNING,
 };
-
-fn callbacks() -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: null_mut(),
-    }
-}
-
-fn vr(name: &str) -> u32 {
-    match lookup(name) {
-        Some((ScalarType::Real, vr)) => vr,
-        other => panic!("{name}: {other:?}"),
-    }
-}
 
 fn instantiate(cb: &fmi2CallbackFunctions) -> fmi2Component {
     let name = CString::new("test").unwrap();
@@ -45,17 +31,6 @@ fn instantiate(cb: &fmi2CallbackFunctions) -> fmi2Component {
 fn set(c: fmi2Component, name: &str, x: f64) -> u32 {
     // SAFETY: one value reference and one value.
     unsafe { fmi2SetReal(c, &vr(name), 1, &x) }
-}
-
-fn get(c: fmi2Component, name: &str) -> f64 {
-    let mut x = f64::NAN;
-    // SAFETY: one value reference and room for one value.
-    assert_eq!(
-        unsafe { fmi2GetReal(c, &vr(name), 1, &mut x) },
-        OK,
-        "{name}"
-    );
-    x
 }
 
 /// Instantiate, release the carbody points +10 / +5 mm, initialise at t = 0.

@@ -1,52 +1,15 @@
 //! The lifetime of FMU states through the exports, alone in its test binary so that the count of
 //! live states is this test's own.
 
-use std::ffi::CString;
-use std::ptr::{null, null_mut};
+mod common;
 
-use trackvehicle::description::instantiation_token;
-use trackvehicle::fmi2::exports::*;
-use trackvehicle::track_vehicle::TrackVehicle;
-use trackvehicle::variables::{lookup, ScalarType};
+use std::ptr::null_mut;
 
+use common::c_api::{callbacks, get, initialised};
 use trackvehicle::fmi2::bindings::{
-    fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Status_fmi2Error as ERROR,
-    fmi2Status_fmi2OK as OK,
+    fmi2Component, fmi2FMUstate, fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK,
 };
-
-fn callbacks() -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: null_mut(),
-    }
-}
-
-fn get(c: fmi2Component, name: &str) -> f64 {
-    let Some((ScalarType::Real, vr)) = lookup(name) else {
-        panic!("{name}")
-    };
-    let mut x = f64::NAN;
-    // SAFETY: one value reference and room for one value.
-    assert_eq!(unsafe { fmi2GetReal(c, &vr, 1, &mut x) }, OK, "{name}");
-    x
-}
-
-fn initialised(cb: &fmi2CallbackFunctions) -> fmi2Component {
-    let name = CString::new("test").unwrap();
-    let token = CString::new(instantiation_token::<TrackVehicle>()).unwrap();
-    // SAFETY: valid strings and callbacks that outlive the instance.
-    unsafe {
-        let c = fmi2Instantiate(name.as_ptr(), 1, token.as_ptr(), null(), cb, 0, 0);
-        assert!(!c.is_null());
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
-        assert_eq!(fmi2EnterInitializationMode(c), OK);
-        assert_eq!(fmi2ExitInitializationMode(c), OK);
-        c
-    }
-}
+use trackvehicle::fmi2::exports::*;
 
 /// FMU states die with the instance that wrote them (FMI 2.0.2, 2.1.5: fmi2FreeInstance frees
 /// everything the FMU's functions allocated; they leaked, about 1.4 kB each, and stayed usable

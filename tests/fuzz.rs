@@ -9,13 +9,16 @@
 //! In the suite: 500 seeded sequences. The full run (docs/fmu.md):
 //! `FUZZ_SEQUENCES=100000 cargo test --release --test fuzz -- --ignored --nocapture`.
 
+mod common;
+
 use std::ffi::CString;
 use std::ptr::{null, null_mut};
 use std::time::{Duration, Instant};
 
+use common::c_api::callbacks;
 use trackvehicle::description::instantiation_token;
 use trackvehicle::fmi2::bindings::{
-    fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2StatusKind_fmi2LastSuccessfulTime,
+    fmi2Component, fmi2FMUstate, fmi2StatusKind_fmi2LastSuccessfulTime,
     fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK,
 };
 use trackvehicle::fmi2::exports::*;
@@ -53,16 +56,6 @@ struct Findings {
     slow: Vec<String>,
     not_finite: Vec<String>,
     slowest: (Duration, String),
-}
-
-fn callbacks() -> fmi2CallbackFunctions {
-    fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: null_mut(),
-    }
 }
 
 /// A value for a Real: mostly plausible (the start value times a factor near 1, small

@@ -2,16 +2,13 @@
 //! FMU state unfreed) and over a long run of steps with inputs, read through the exports.
 //! Alone in its test binary, so that the resident set is this test's own.
 
-use std::ffi::CString;
-use std::ptr::{null, null_mut};
+mod common;
 
-use trackvehicle::description::instantiation_token;
-use trackvehicle::fmi2::bindings::{
-    fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Status_fmi2OK as OK,
-};
+use std::ptr::null_mut;
+
+use common::c_api::{callbacks, initialised, vr};
+use trackvehicle::fmi2::bindings::{fmi2FMUstate, fmi2Status_fmi2OK as OK};
 use trackvehicle::fmi2::exports::*;
-use trackvehicle::track_vehicle::TrackVehicle;
-use trackvehicle::variables::{lookup, ScalarType};
 
 /// Resident set size [kB] (Linux: /proc/self/statm, pages of 4 kB).
 fn resident_kb() -> u64 {
@@ -25,36 +22,9 @@ fn resident_kb() -> u64 {
     pages * 4
 }
 
-fn vr(name: &str) -> u32 {
-    match lookup(name) {
-        Some((ScalarType::Real, vr)) => vr,
-        other => panic!("{name}: {other:?}"),
-    }
-}
-
-fn initialised(cb: &fmi2CallbackFunctions) -> fmi2Component {
-    let name = CString::new("memory").unwrap();
-    let token = CString::new(instantiation_token::<TrackVehicle>()).unwrap();
-    // SAFETY: valid strings and callbacks that outlive the instance.
-    unsafe {
-        let c = fmi2Instantiate(name.as_ptr(), 1, token.as_ptr(), null(), cb, 0, 0);
-        assert!(!c.is_null());
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
-        assert_eq!(fmi2EnterInitializationMode(c), OK);
-        assert_eq!(fmi2ExitInitializationMode(c), OK);
-        c
-    }
-}
-
 #[test]
 fn resident_memory_does_not_grow_over_cycles_and_long_runs() {
-    let cb = fmi2CallbackFunctions {
-        logger: None,
-        allocateMemory: None,
-        freeMemory: None,
-        stepFinished: None,
-        componentEnvironment: null_mut(),
-    };
+    let cb = callbacks();
     let cycle = |n: usize| {
         for _ in 0..n {
             let c = initialised(&cb);

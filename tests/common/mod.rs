@@ -1,6 +1,8 @@
 //! Helpers shared by the integration tests.
 #![allow(dead_code)]
 
+pub mod c_api;
+
 use serde_json::Value;
 use trackvehicle::model::params::{Contact, Track, Vehicle};
 use trackvehicle::model::Params;

@@ -1,0 +1,57 @@
+//! The exported FMI functions as the C-API tests call them: callbacks without a logger, a
+//! TrackVehicle instance (initialised at t = 0), Real variables by name.
+
+use std::ffi::CString;
+use std::ptr::{null, null_mut};
+
+use trackvehicle::description::instantiation_token;
+use trackvehicle::fmi2::bindings::{fmi2CallbackFunctions, fmi2Component, fmi2Status_fmi2OK as OK};
+use trackvehicle::fmi2::exports::*;
+use trackvehicle::track_vehicle::TrackVehicle;
+use trackvehicle::variables::{lookup, ScalarType};
+
+/// Callbacks without a logger or memory functions.
+pub fn callbacks() -> fmi2CallbackFunctions {
+    fmi2CallbackFunctions {
+        logger: None,
+        allocateMemory: None,
+        freeMemory: None,
+        stepFinished: None,
+        componentEnvironment: null_mut(),
+    }
+}
+
+/// The value reference of a Real variable.
+pub fn vr(name: &str) -> u32 {
+    match lookup(name) {
+        Some((ScalarType::Real, vr)) => vr,
+        other => panic!("{name}: {other:?}"),
+    }
+}
+
+/// A Real variable read with fmi2OK.
+pub fn get(c: fmi2Component, name: &str) -> f64 {
+    let mut x = f64::NAN;
+    // SAFETY: one value reference and room for one value.
+    assert_eq!(
+        unsafe { fmi2GetReal(c, &vr(name), 1, &mut x) },
+        OK,
+        "{name}"
+    );
+    x
+}
+
+/// A TrackVehicle instance with its start values, initialised at t = 0.
+pub fn initialised(cb: &fmi2CallbackFunctions) -> fmi2Component {
+    let name = CString::new("test").unwrap();
+    let token = CString::new(instantiation_token::<TrackVehicle>()).unwrap();
+    // SAFETY: valid strings and callbacks that outlive the instance.
+    unsafe {
+        let c = fmi2Instantiate(name.as_ptr(), 1, token.as_ptr(), null(), cb, 0, 0);
+        assert!(!c.is_null());
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(c), OK);
+        assert_eq!(fmi2ExitInitializationMode(c), OK);
+        c
+    }
+}
