@@ -167,6 +167,12 @@ fn an_undamped_foundation_is_refused_by_name() {
         }
         other => panic!("expected UndampedFoundation, got {:?}", other.map(|_| ())),
     }
+    // All but undamped (found by the fuzz: 3.7 s through every order): refused at once too.
+    p.track.k = 3.2e-4;
+    let t = std::time::Instant::now();
+    let e = ForcedResponse::new(&p, 0.0, false).map(|_| ()).unwrap_err();
+    assert!(matches!(e, ModelError::UndampedFoundation { .. }), "{e}");
+    assert!(t.elapsed().as_secs_f64() < 0.1, "{:?}", t.elapsed());
 }
 
 /// The 2 kHz band over 40 sets of the same ranges (another seed): every one formed with the

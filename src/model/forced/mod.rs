@@ -60,9 +60,14 @@ impl ForcedResponse {
         let mut set = *settings;
         let two_pi = 2.0 * std::f64::consts::PI;
         let cut = crate::model::beam::MovingBeam::new(p).cut();
-        if cut.re_max >= 0.0 {
+        // Undamped (the cut on the imaginary axis), or so lightly damped that no order would
+        // do: refused at once (track.k = 3.2e-4 took 3.7 s through every order, found by the
+        // fuzz; the lightest damping measured to form is a ratio of 0.016).
+        let ratio = p.track.k / (2.0 * (p.rho_a() * p.track.s).sqrt());
+        if cut.re_max >= 0.0 || ratio < MIN_DAMPING_RATIO {
             return Err(ModelError::UndampedFoundation {
                 cut_on_hz: cut.gap.unwrap_or(0.0) / two_pi,
+                ratio,
             });
         }
         loop {
@@ -151,6 +156,10 @@ impl ForcedResponse {
         self.model.from_physical(&x, u)
     }
 }
+
+/// The foundation damping ratio track.k / (2 sqrt(rho A track.s)) below which the forced
+/// response is refused at once (a third of the lightest measured to form, 0.016).
+pub const MIN_DAMPING_RATIO: f64 = 0.005;
 
 /// Largest error / allowance of a fit checked against the exact transfer functions
 /// ([`accuracy::worst_error`]) accepted: half the specification's bar.
