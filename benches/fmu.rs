@@ -7,11 +7,11 @@ use std::ptr::{null, null_mut};
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use trackvehicle::description::instantiation_token;
-use trackvehicle::fmi2::bindings::{fmi2CallbackFunctions, fmi2Component};
-use trackvehicle::fmi2::exports::*;
+use trackvehicle::exports::*;
 use trackvehicle::model::{FreeResponse, InitialOffsets, Params};
 use trackvehicle::track_vehicle::TrackVehicle;
 use trackvehicle::variables::{self, Causality};
+use trackvehicle_fmi2::c_api::bindings::{fmi2CallbackFunctions, fmi2Component};
 
 fn callbacks() -> fmi2CallbackFunctions {
     fmi2CallbackFunctions {

@@ -18,7 +18,7 @@
 use std::time::Instant;
 
 use trackvehicle::model::{Channel, FreeResponse, InitialOffsets, Params, StaticSolution};
-use trackvehicle::reference::{
+use trackvehicle_reference::{
     simulate, FeConfig, FeError, FeSample, FeSeries, FeStart, SmoothRail,
 };
 

@@ -32,7 +32,7 @@
 use std::time::Instant;
 
 use trackvehicle::model::{InitialOffsets, Params, StaticSolution};
-use trackvehicle::reference::{
+use trackvehicle_reference::{
     cosine_dip, release, sample_at, CosineDip, DipMetrics, DipResponse, FeConfig, FeError, FeSeries,
 };
 

@@ -6,7 +6,7 @@
 //! `cargo run --release --example fe_two_starts > out/two-starts.csv`
 
 use trackvehicle::model::{Channel, FreeResponse, InitialOffsets, Params};
-use trackvehicle::reference::{simulate, FeConfig, FeStart, SmoothRail};
+use trackvehicle_reference::{simulate, FeConfig, FeStart, SmoothRail};
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let p = Params::default();

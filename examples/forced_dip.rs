@@ -4,8 +4,8 @@
 use trackvehicle::model::forced::stepper::Inputs;
 use trackvehicle::model::forced::{ForcedResponse, Input, INPUTS};
 use trackvehicle::model::{Channel, InitialOffsets, Params, StaticSolution};
-use trackvehicle::reference::fe::{simulate, FeConfig, FeStart};
-use trackvehicle::reference::CosineDip;
+use trackvehicle_reference::fe::{simulate, FeConfig, FeStart};
+use trackvehicle_reference::CosineDip;
 
 fn main() {
     let p = Params::default();

@@ -14,10 +14,10 @@ use std::ptr::{null, null_mut};
 use std::time::Instant;
 
 use trackvehicle::description::instantiation_token;
-use trackvehicle::fmi2::bindings::{fmi2CallbackFunctions, fmi2Component};
-use trackvehicle::fmi2::exports::*;
+use trackvehicle::exports::*;
 use trackvehicle::track_vehicle::TrackVehicle;
 use trackvehicle::variables::{self, Causality};
+use trackvehicle_fmi2::c_api::bindings::{fmi2CallbackFunctions, fmi2Component};
 
 /// Initialised after setting the named Real parameters.
 fn initialised(cb: &fmi2CallbackFunctions, set: &[(&str, f64)]) -> fmi2Component {

@@ -29,7 +29,7 @@ pub struct Solved {
     pub response: FreeResponse,
     pub modal: ModalState,
     pub probe: RailRow,
-    /// The forced response (src/model/forced), or why it could not be formed: then the
+    /// The forced response (crates/model/src/forced), or why it could not be formed: then the
     /// inputs must stay zero.
     pub forced: Result<Box<ForcedResponse>, String>,
     /// Its state: the modal amplitudes (the inputs are `TrackVehicle::inputs`).
@@ -196,7 +196,7 @@ pub struct Saved {
     pub forced: Vec<[f64; 2]>,
 }
 
-/// The FMU's model: what the glue of `src/fmi2` instantiates.
+/// The FMU's model: what the glue of `crates/fmi2/src/c_api` instantiates.
 pub struct TrackVehicle {
     setup: Setup,
     /// The inputs and their rates at the state's time: their one owner (the forced state holds

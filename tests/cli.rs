@@ -145,7 +145,12 @@ fn errors_name_the_problem_and_exit_non_zero() {
             2,
             "--csv",
         ),
-        (&["frobnicate"], None, 2, "unknown command"),
+        (
+            &["frobnicate"],
+            None,
+            2,
+            "unrecognized subcommand 'frobnicate'",
+        ),
     ];
     for (args, file, code, needle) in cases {
         let mut cmd = bin();
@@ -189,7 +194,7 @@ fn model_description_and_variables_name_the_model_or_say_which_exist() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert!(
-        err.contains("unknown model 'Tram'") && err.contains("SkyhookController"),
+        err.contains("invalid value 'Tram'") && err.contains("SkyhookController"),
         "{err}"
     );
 }
@@ -257,7 +262,7 @@ fn frf_writes_log_spaced_exact_and_model_columns() {
     assert_eq!(bad.status.code(), Some(2));
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(
-        err.contains("'nope' is not an input") && err.contains("actuator1.F"),
+        err.contains("invalid value 'nope'") && err.contains("actuator1.F"),
         "{err}"
     );
 }

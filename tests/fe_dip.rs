@@ -1,4 +1,4 @@
-//! The finite-element reference for the cosine dip (src/reference/scenarios.rs): the static
+//! The finite-element reference for the cosine dip (crates/reference/src/scenarios.rs): the static
 //! start, linearity in the depth, agreement of a coarse and a fine resolution to the accuracy
 //! measured in docs/validation.md ("Finite-element reference for the cosine dip"), the profile,
 //! and the physical release.
@@ -7,7 +7,7 @@
 //! examples/fe_dip.rs, so the dip's edges (where r'' jumps) fall on steps.
 
 use trackvehicle::model::{InitialOffsets, Params, StaticSolution};
-use trackvehicle::reference::{
+use trackvehicle_reference::{
     cosine_dip, release, sample_at, simulate, CosineDip, FeConfig, FeError, FeSeries, FeStart,
     SmoothRail,
 };

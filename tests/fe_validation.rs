@@ -1,4 +1,4 @@
-//! The finite-element reference (src/reference) against the closed form, and against physics
+//! The finite-element reference (crates/reference) against the closed form, and against physics
 //! any solution must reproduce: equilibrium, the sign of an irregularity's effect, invariance
 //! under a uniform shift.
 //!
@@ -8,7 +8,7 @@
 //! that error.
 
 use trackvehicle::model::{Channel, FreeResponse, InitialOffsets, Params, StaticSolution};
-use trackvehicle::reference::{
+use trackvehicle_reference::{
     simulate, FeConfig, FeError, FeSeries, FeStart, Irregularity, SmoothRail,
 };
 

@@ -9,12 +9,12 @@ use std::ptr::{null, null_mut};
 
 use common::c_api::{callbacks, get, vr};
 use trackvehicle::description::instantiation_token;
-use trackvehicle::fmi2::exports::*;
+use trackvehicle::exports::*;
 use trackvehicle::model::{Channel, FreeResponse, InitialOffsets, Params};
 use trackvehicle::track_vehicle::TrackVehicle;
 use trackvehicle::variables::REALS;
 
-use trackvehicle::fmi2::bindings::{
+use trackvehicle_fmi2::c_api::bindings::{
     fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Status_fmi2Error as ERROR,
     fmi2Status_fmi2OK as OK, fmi2Status_fmi2Warning as WARNING,
 };
@@ -299,7 +299,7 @@ fn instances_on_threads_are_independent() {
 /// fmi2SetFMUstate back to an earlier state goes on stepping.
 #[test]
 fn an_overflowing_step_is_discarded_with_the_status_functions_answering() {
-    use trackvehicle::fmi2::bindings::{
+    use trackvehicle_fmi2::c_api::bindings::{
         fmi2StatusKind_fmi2LastSuccessfulTime, fmi2StatusKind_fmi2Terminated,
         fmi2Status_fmi2Discard as DISCARD,
     };

@@ -6,10 +6,10 @@ mod common;
 use std::ptr::null_mut;
 
 use common::c_api::{callbacks, get, initialised};
-use trackvehicle::fmi2::bindings::{
+use trackvehicle::exports::*;
+use trackvehicle_fmi2::c_api::bindings::{
     fmi2Component, fmi2FMUstate, fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK,
 };
-use trackvehicle::fmi2::exports::*;
 
 /// FMU states die with the instance that wrote them (FMI 2.0.2, 2.1.5: fmi2FreeInstance frees
 /// everything the FMU's functions allocated; they leaked, about 1.4 kB each, and stayed usable
@@ -17,7 +17,7 @@ use trackvehicle::fmi2::exports::*;
 /// own copy (they never share a reference into it).
 #[test]
 fn fmu_states_are_freed_with_their_instance_and_never_shared() {
-    use trackvehicle::fmi2::live_states;
+    use trackvehicle_fmi2::c_api::live_states;
     let cb = callbacks();
     let a = initialised(&cb);
     let b = initialised(&cb);

@@ -5,8 +5,8 @@
 use trackvehicle::model::forced::stepper::Inputs;
 use trackvehicle::model::forced::{ForcedResponse, Input, INPUTS};
 use trackvehicle::model::{Channel, InitialOffsets, Params, StaticSolution};
-use trackvehicle::reference::fe::{simulate, FeConfig, FeStart, SmoothRail};
-use trackvehicle::reference::{cosine_dip, CosineDip, DipMetrics, SignalStats};
+use trackvehicle_reference::fe::{simulate, FeConfig, FeStart, SmoothRail};
+use trackvehicle_reference::{cosine_dip, CosineDip, DipMetrics, SignalStats};
 
 /// The forced model stepped at `h` with the inputs given as functions of time (their
 /// piecewise-linear interpolants through the step ends), recording every output at each step.

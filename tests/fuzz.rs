@@ -17,14 +17,14 @@ use std::time::{Duration, Instant};
 
 use common::c_api::callbacks;
 use trackvehicle::description::instantiation_token;
-use trackvehicle::fmi2::bindings::{
-    fmi2Component, fmi2FMUstate, fmi2StatusKind_fmi2LastSuccessfulTime,
-    fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK,
-};
-use trackvehicle::fmi2::exports::*;
+use trackvehicle::exports::*;
 use trackvehicle::fmu::Causality;
 use trackvehicle::track_vehicle::TrackVehicle;
 use trackvehicle::variables::{reals, REALS};
+use trackvehicle_fmi2::c_api::bindings::{
+    fmi2Component, fmi2FMUstate, fmi2StatusKind_fmi2LastSuccessfulTime,
+    fmi2Status_fmi2Error as ERROR, fmi2Status_fmi2OK as OK,
+};
 
 struct Rng(u64);
 

@@ -7,8 +7,8 @@ mod common;
 use std::ptr::null_mut;
 
 use common::c_api::{callbacks, initialised, vr};
-use trackvehicle::fmi2::bindings::{fmi2FMUstate, fmi2Status_fmi2OK as OK};
-use trackvehicle::fmi2::exports::*;
+use trackvehicle::exports::*;
+use trackvehicle_fmi2::c_api::bindings::{fmi2FMUstate, fmi2Status_fmi2OK as OK};
 
 /// Resident set size [kB] (Linux: /proc/self/statm, pages of 4 kB).
 fn resident_kb() -> u64 {

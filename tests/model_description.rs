@@ -152,3 +152,16 @@ fn boolean_and_integer_unknowns_declare_no_linear_dependency() {
         }
     }
 }
+
+#[test]
+fn token_changes_with_the_content() {
+    let t = instantiation_token::<TrackVehicle>();
+    assert_eq!(t.len(), 38);
+    assert!(model_description::<TrackVehicle>().contains(&format!("guid=\"{t}\"")));
+    assert_ne!(
+        trackvehicle::description::token_of_model::<TrackVehicle>(),
+        trackvehicle::description::token_of_model::<
+            trackvehicle::companions::skyhook::SkyhookController,
+        >()
+    );
+}

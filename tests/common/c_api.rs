@@ -5,10 +5,12 @@ use std::ffi::CString;
 use std::ptr::{null, null_mut};
 
 use trackvehicle::description::instantiation_token;
-use trackvehicle::fmi2::bindings::{fmi2CallbackFunctions, fmi2Component, fmi2Status_fmi2OK as OK};
-use trackvehicle::fmi2::exports::*;
+use trackvehicle::exports::*;
 use trackvehicle::track_vehicle::TrackVehicle;
 use trackvehicle::variables::{lookup, ScalarType};
+use trackvehicle_fmi2::c_api::bindings::{
+    fmi2CallbackFunctions, fmi2Component, fmi2Status_fmi2OK as OK,
+};
 
 /// Callbacks without a logger or memory functions.
 pub fn callbacks() -> fmi2CallbackFunctions {

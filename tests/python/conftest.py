@@ -65,9 +65,8 @@ PAPER_RELEASE = {"initial.z1": 0.01, "initial.z2": 0.005}
 
 def _sources() -> list[Path]:
     """Everything the FMUs are built from."""
-    files = [REPO / "Cargo.toml", REPO / "Cargo.lock", REPO / "build.rs",
-             REPO / "scripts" / "build-fmu"]
-    for folder in ("src", "fmu-template", "modelDescription"):
+    files = [REPO / "Cargo.toml", REPO / "Cargo.lock", REPO / "scripts" / "build-fmu"]
+    for folder in ("src", "crates", "fmu-template", "modelDescription"):
         files += [p for p in (REPO / folder).rglob("*") if p.is_file()]
     return [p for p in files if p.exists()]
 
@@ -343,7 +342,7 @@ class Slave:
 
 
 # --------------------------------------------------------------------------------------------
-# Serialised FMU states (format of src/fmi2/snapshot.rs)
+# Serialised FMU states (format of crates/fmi2/src/c_api/snapshot.rs)
 # --------------------------------------------------------------------------------------------
 
 

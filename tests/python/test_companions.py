@@ -134,7 +134,7 @@ def test_irregularity_random_profile_is_reproducible_by_seed_with_the_spectrums_
     # random.rms against the band integral of the German low-disturbance spectrum over 1 to
     # 120 m, in closed form: A_v c^2/(c^2 - r^2) [atan(W/r)/r - atan(W/c)/c] between the band
     # edges. 1000 harmonics sample it with a 1 % standard deviation of the variance
-    # (src/companions/irregularity/spectra.rs); 3 % in the rms bounds 6 of them.
+    # (crates/companions/src/irregularity/spectra.rs); 3 % in the rms bounds 6 of them.
     av, oc, orr = 4.032e-7, 0.8246, 0.0206
     f = lambda w: math.atan(w / orr) / orr - math.atan(w / oc) / oc
     variance = av * oc * oc / (oc * oc - orr * orr) * (f(2 * math.pi) - f(2 * math.pi / 120))

@@ -508,7 +508,7 @@ RESULT["known"] = t.call("fmi2SetDebugLogging", 1, 4, (c_char_p * 4)(b"logStatus
                                      "logStatusWarning"]})
 
 
-# The reasons src/fmi2/snapshot.rs gives for bytes it refuses.
+# The reasons crates/fmi2/src/c_api/snapshot.rs gives for bytes it refuses.
 REFUSALS = ("checksum", "another model", "not a TrackVehicle FMU state", "format version",
             "truncated", "too few", "trailing bytes")
 

@@ -1,0 +1,257 @@
+//! The model side of the FMI 2.0 co-simulation glue, safe Rust: the [`FmuModel`] trait that
+//! every model of this crate implements, and what it uses.
+//!
+//! - [`table`]: the variable table (rows, causality, types, value references, dependencies);
+//! - [`state`]: the FMI states a model is told about;
+//! - [`bytes`]: the fields of serialised FMU states;
+//! - [`clock`]: an exact time since the start, for models without a time of their own.
+//!
+//! `src/c_api/` turns one `FmuModel` into the `fmi2*` functions of a shared library (state
+//! machine, guards, registries, snapshot framing, logger, time and communication-point checks,
+//! value-reference checks); `crates/fmi2/src/description.rs` turns its table into modelDescription.xml and
+//! the instantiation token. A model writes none of that: it says what its variables are and
+//! how they are read, written, initialised, stepped and saved.
+
+pub mod bytes;
+pub mod clock;
+pub mod state;
+pub mod table;
+
+pub use bytes::{StateError, StateReader, StateWriter};
+pub use clock::Clock;
+pub use state::FmiState;
+pub use table::{
+    Causality, Dependencies, DependencyKind, Group, ScalarType, Table, Unit, Value, Variability,
+    Variable,
+};
+
+/// What a model is, for modelDescription.xml, the logger and FMU states.
+pub struct ModelInfo {
+    /// modelName and modelIdentifier (the binary's name).
+    pub identifier: &'static str,
+    /// The description attribute.
+    pub description: &'static str,
+    /// Log categories (name, description). The first three are the glue's: logStatusWarning,
+    /// logStatusError, logAll, in that order; the model's own follow.
+    pub log_categories: &'static [(&'static str, &'static str)],
+    /// Default experiment: start, stop, step [s].
+    pub default_experiment: (f64, f64, f64),
+    /// Every unit the variables use.
+    pub units: &'static [Unit],
+    /// canInterpolateInputs: the model takes input derivatives (fmi2SetRealInputDerivatives).
+    pub can_interpolate_inputs: bool,
+    /// maxOutputDerivativeOrder (fmi2GetRealOutputDerivatives).
+    pub max_output_derivative_order: u32,
+    /// providesDirectionalDerivative (fmi2GetDirectionalDerivative).
+    pub provides_directional_derivative: bool,
+    /// The first eight bytes of the model's serialised FMU states.
+    pub state_magic: &'static [u8; 8],
+    /// The version of the model's serialised FMU states.
+    pub state_version: u32,
+    /// For the generated variables page: where the table is, the page and the command that
+    /// writes it, and the conventions of the values.
+    pub docs: DocsInfo,
+}
+
+/// Where a model's generated variables page comes from.
+pub struct DocsInfo {
+    pub table_source: &'static str,
+    pub page: &'static str,
+    pub command: &'static str,
+    pub conventions: &'static str,
+}
+
+/// Log category of warnings (always on).
+pub const LOG_WARNING: usize = 0;
+/// Log category of errors (always on).
+pub const LOG_ERROR: usize = 1;
+/// Log category of every call.
+pub const LOG_ALL: usize = 2;
+
+/// What a model operation that succeeded reports.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Status {
+    Ok,
+    /// Succeeded, and a warning was logged (fmi2Warning).
+    Warning,
+}
+
+/// What a model operation refused or failed at; the glue logs the message (prefixed by the
+/// function where it says "in fmi2...") and returns fmi2Error.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[non_exhaustive]
+pub enum FmuError {
+    /// A parameter outside its admissible range.
+    #[error("invalid parameter {name} = {value}: allowed is {allowed}")]
+    InvalidParameter {
+        name: &'static str,
+        value: String,
+        allowed: String,
+    },
+    /// An optional function this model does not provide.
+    #[error("{function} is not supported: {why}")]
+    Unsupported { function: &'static str, why: String },
+    /// An argument outside what the function accepts.
+    #[error("{function}: {what}; allowed is {allowed}")]
+    InvalidArgument {
+        function: &'static str,
+        what: String,
+        allowed: String,
+    },
+    /// Anything else the model refuses, with its own message.
+    #[error("{0}")]
+    Model(String),
+    /// fmi2DoStep cannot complete the step (a response beyond the floating-point range): the
+    /// model's state is the one before the step. The glue returns fmi2Discard and enters
+    /// StepFailed, where fmi2GetRealStatus(fmi2LastSuccessfulTime) is that state's time.
+    #[error("{0}")]
+    StepFailed(String),
+}
+
+/// Where a model logs: the master's logger, for the categories of [`ModelInfo::log_categories`].
+pub trait LogSink {
+    /// Whether messages of `category` reach the logger (warnings and errors always do).
+    fn is_on(&self, category: usize) -> bool;
+    /// Sends `message` with fmi2OK (`warning` false) or fmi2Warning, if the category is on.
+    fn log(&self, warning: bool, category: usize, message: &str);
+}
+
+/// A model of an FMI 2.0 co-simulation unit. The glue calls these only in the states the FMI
+/// state machine allows, with value references already checked and resolved to the rows'
+/// accessors, and values already checked to be finite (Reals) and settable in the state.
+pub trait FmuModel: Sized + Send + 'static {
+    /// How one row of the table is read and written (the table's `access` column).
+    type Access: Copy + Send + Sync + 'static;
+    /// The model's part of an FMU state: what besides the parameters, inputs, FMI state and
+    /// start and stop times determines its future.
+    type Saved: Clone + Send + 'static;
+
+    /// What the model is.
+    const INFO: ModelInfo;
+
+    /// The variable table, built once (each model keeps it in its own static).
+    fn table() -> &'static Table<Self::Access>;
+
+    /// A model with every start value: at fmi2Instantiate and fmi2Reset.
+    fn new() -> Self;
+
+    /// fmi2ExitInitializationMode: check the parameters and prepare stepping (solve).
+    fn exit_initialization(&mut self, log: &dyn LogSink) -> Result<Status, FmuError>;
+
+    /// The time since the start time of fmi2SetupExperiment [s], exact over any number of
+    /// steps (the instance's time is start + this).
+    fn elapsed(&self) -> f64;
+
+    /// fmi2DoStep by h > 0 (already checked, as are the communication point and stop time).
+    fn do_step(&mut self, h: f64, log: &dyn LogSink) -> Result<Status, FmuError>;
+
+    /// fmi2GetReal of the rows `rows` into `out` (of the same length).
+    fn get_real(
+        &mut self,
+        state: FmiState,
+        rows: &[Self::Access],
+        out: &mut [f64],
+    ) -> Result<(), FmuError>;
+
+    /// fmi2GetInteger; a model with Integer rows implements it.
+    fn get_integer(
+        &mut self,
+        _state: FmiState,
+        rows: &[Self::Access],
+        _out: &mut [i32],
+    ) -> Result<(), FmuError> {
+        no_rows("Integer", rows.len())
+    }
+
+    /// fmi2GetBoolean; a model with Boolean rows implements it.
+    fn get_boolean(
+        &mut self,
+        _state: FmiState,
+        rows: &[Self::Access],
+        _out: &mut [bool],
+    ) -> Result<(), FmuError> {
+        no_rows("Boolean", rows.len())
+    }
+
+    /// The model's own check of a value before it is set, after the glue's (known, settable
+    /// now, finite): every value of a call is checked before any is set. Default: none, the
+    /// ranges are checked at initialisation.
+    fn check(&self, _row: &Self::Access, _value: Value) -> Result<(), FmuError> {
+        Ok(())
+    }
+
+    /// Sets a parameter or input (the glue has checked that the row is settable now and, for
+    /// Reals, that the value is finite, and [`FmuModel::check`] has accepted it).
+    fn set(&mut self, row: &Self::Access, value: Value);
+
+    /// The model's part of an FMU state in `state`.
+    fn save(&self, state: FmiState) -> Self::Saved;
+    /// Its bytes.
+    fn write_saved(saved: &Self::Saved, w: &mut StateWriter);
+    /// From bytes, refusing what no instance in `state` can have.
+    fn read_saved(state: FmiState, r: &mut StateReader) -> Result<Self::Saved, StateError>;
+    /// fmi2SetFMUstate: takes the saved part over (parameters and inputs are already set).
+    fn restore(&mut self, state: FmiState, saved: &Self::Saved) -> Result<(), FmuError>;
+
+    /// fmi2SetRealInputDerivatives for input rows. Without canInterpolateInputs the glue calls
+    /// it with empty slices only for the message of its error (the default says why).
+    fn set_input_derivatives(
+        &mut self,
+        _rows: &[Self::Access],
+        _orders: &[i32],
+        _values: &[f64],
+    ) -> Result<(), FmuError> {
+        Err(FmuError::Unsupported {
+            function: "fmi2SetRealInputDerivatives",
+            why: "canInterpolateInputs = false (the inputs are held constant over a step)".into(),
+        })
+    }
+
+    /// fmi2GetRealOutputDerivatives for output rows, orders 1 to maxOutputDerivativeOrder.
+    /// With maxOutputDerivativeOrder = 0 the glue calls it with empty slices only for the
+    /// message of its error (the default says why).
+    fn get_output_derivatives(
+        &mut self,
+        _state: FmiState,
+        _rows: &[Self::Access],
+        _orders: &[i32],
+        _out: &mut [f64],
+    ) -> Result<(), FmuError> {
+        Err(FmuError::Unsupported {
+            function: "fmi2GetRealOutputDerivatives",
+            why: "maxOutputDerivativeOrder = 0".into(),
+        })
+    }
+
+    /// fmi2GetDirectionalDerivative: dv_unknown = (d unknowns / d knowns) dv_known, unknowns
+    /// outputs, knowns inputs. Without providesDirectionalDerivative the glue calls it with
+    /// empty slices only for the message of its error (the default says why).
+    fn directional_derivative(
+        &mut self,
+        _state: FmiState,
+        _unknowns: &[Self::Access],
+        _knowns: &[Self::Access],
+        _dv_known: &[f64],
+        _dv_unknown: &mut [f64],
+    ) -> Result<(), FmuError> {
+        Err(FmuError::Unsupported {
+            function: "fmi2GetDirectionalDerivative",
+            why: "providesDirectionalDerivative = false".into(),
+        })
+    }
+
+    /// The instantiation token: derived from the model description.
+    fn token() -> &'static str {
+        Self::table().token(crate::description::token_of_model::<Self>)
+    }
+}
+
+fn no_rows(ty: &str, n: usize) -> Result<(), FmuError> {
+    if n == 0 {
+        Ok(())
+    } else {
+        Err(FmuError::Model(format!(
+            "this model reads no {ty} variables"
+        )))
+    }
+}

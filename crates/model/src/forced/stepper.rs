@@ -1,0 +1,735 @@
+//! The forced response in modal form, stepped exactly for inputs linear over a step.
+//!
+//! The realization's matrix is diagonalised, A = V diag(lambda) V^{-1} (its eigenvalues are
+//! the vehicle modes on the fitted track and the fitted continuum's poles, all distinct), and
+//! the state x~ = sum_k v_k zeta_k is advanced mode by mode: with u(t_0 + tau) = u_0 + u_1 tau,
+//!
+//! ```text
+//! zeta_k(t_0 + h) = e^{lambda_k h} zeta_k + h phi_1(lambda_k h) beta_k . u_0
+//!                   + h^2 phi_2(lambda_k h) beta_k . u_1,      beta_k = (V^{-1} B)_k,
+//! phi_1(z) = (e^z - 1) / z,  phi_2(z) = (e^z - 1 - z) / z^2,
+//! ```
+//!
+//! which is the exact solution of zeta' = lambda zeta + beta . u. As for the free response, the
+//! modes come in conjugate pairs and only the representatives with Im lambda >= 0 are kept
+//! (weight 2 for a pair, 1 for a real mode): every output is real by construction.
+
+use nalgebra::{DMatrix, DVector};
+use num_complex::Complex64 as C64;
+
+use super::eigen::{balance, hessenberg_eigenvalues, Hessenberg};
+use super::realization::{Realization, OUTPUTS};
+use super::INPUTS;
+use crate::cmath::{expm1, phi1};
+use crate::error::ModelError;
+
+mod kernels;
+
+/// phi_2(z) = (e^z - 1 - z) / z^2, by its series where the closed form would cancel.
+fn phi2(z: C64) -> C64 {
+    if z.norm_sqr() < 0.25 {
+        // sum_k z^k / (k + 2)!
+        let mut term = C64::new(0.5, 0.0);
+        let mut sum = term;
+        for k in 1..18 {
+            term = term * z / (k as f64 + 2.0);
+            sum += term;
+        }
+        sum
+    } else {
+        (expm1(z) - z) / (z * z)
+    }
+}
+
+/// The diagonalised forced-response model.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForcedModel {
+    /// Representative eigenvalues (Im >= 0).
+    pub lambda: Vec<C64>,
+    /// 2 for a conjugate pair, 1 for a real mode.
+    weight: Vec<f64>,
+    /// beta[k][i]: input i's drive of mode k.
+    beta: Vec<[C64; INPUTS]>,
+    /// out[o][k] = weight_k (C v_k)_o: output o from mode k.
+    out: Vec<Vec<C64>>,
+    /// Feed-through of the inputs and of their rates (OUTPUTS x INPUTS).
+    pub d: [[f64; INPUTS]; OUTPUTS],
+    pub d1: [[f64; INPUTS]; OUTPUTS],
+    /// The physical feed-through D_0 (the outputs' dependence on the inputs at the release).
+    pub d0: [[f64; INPUTS]; OUTPUTS],
+    /// The hot path's layout of beta, out, d and d1.
+    hot: Tables,
+    /// The state jump per unit input jump, for starting from a physical state.
+    b1: DMatrix<f64>,
+    /// The largest condition number |y| |z| / |z^T y| of a mode's eigenvalue, and that mode.
+    pub worst_condition: (f64, C64),
+    /// V^{-1} rows of the representatives (to project a physical state).
+    v_inv: DMatrix<C64>,
+    /// Whether a mode grows (Re lambda > 0: only with `accept_growing`).
+    growing: bool,
+}
+
+/// The inputs at a state's time: values and rates (u(t) = u + u' (t - t_state) over a step).
+/// Their owner is the caller (the FMU model): the forced state holds the amplitudes only.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Inputs {
+    pub u: [f64; INPUTS],
+    pub u_dot: [f64; INPUTS],
+}
+
+impl Inputs {
+    /// Every value and rate zero.
+    pub fn is_zero(&self) -> bool {
+        self.u.iter().chain(&self.u_dot).all(|x| *x == 0.0)
+    }
+
+    /// The values after a step of h along the rates.
+    pub fn advance(&mut self, h: f64) {
+        for i in 0..INPUTS {
+            self.u[i] += h * self.u_dot[i];
+        }
+    }
+}
+
+/// The forced part of the state: the modal amplitudes and the step factors of the last step
+/// size (the inputs are the caller's, [`Inputs`]).
+#[derive(Debug, Clone, PartialEq)]
+pub struct ForcedState {
+    /// Number of modes (the arrays below are padded to whole blocks of [`LANES`]).
+    n: usize,
+    /// Modal amplitudes, real and imaginary parts (zero in the padding).
+    zr: Vec<f64>,
+    zi: Vec<f64>,
+    /// True while every amplitude is zero (the state at rest: nothing to step or sum).
+    at_rest: bool,
+    /// The factors of the last step size.
+    factors: Option<Factors>,
+    /// The factors of the last step size computed in full: a step size within a few ulps of it
+    /// (a master that forms h = t_{n+1} - t_n) is corrected from it to first order in the
+    /// difference, whose square is below rounding.
+    base: Option<Factors>,
+}
+
+/// Per mode k, for one step size h: e^{lambda_k h}, h phi_1(lambda_k h) and
+/// h^2 phi_2(lambda_k h), by real and imaginary parts, in blocks of [`LANES`] modes (the
+/// padding's factors are zero).
+#[derive(Debug, Clone, PartialEq)]
+struct Factors {
+    h: f64,
+    blocks: Vec<FactorBlock>,
+}
+
+/// The factors of one block of modes.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct FactorBlock {
+    er: [f64; LANES],
+    ei: [f64; LANES],
+    f1r: [f64; LANES],
+    f1i: [f64; LANES],
+    f2r: [f64; LANES],
+    f2i: [f64; LANES],
+}
+
+impl Factors {
+    /// In full, from the exponential and the series of phi_1, phi_2.
+    fn new(lambda: &[C64], padded: usize, h: f64) -> Factors {
+        let mut f = Factors {
+            h,
+            blocks: vec![FactorBlock::default(); padded / LANES],
+        };
+        for (k, lam) in lambda.iter().enumerate() {
+            let z = lam * h;
+            f.set(k, [z.exp(), h * phi1(z), h * h * phi2(z)]);
+        }
+        f
+    }
+
+    /// e, f1, f2 of mode k.
+    fn get(&self, k: usize) -> [C64; 3] {
+        let (b, j) = (&self.blocks[k / LANES], k % LANES);
+        [
+            C64::new(b.er[j], b.ei[j]),
+            C64::new(b.f1r[j], b.f1i[j]),
+            C64::new(b.f2r[j], b.f2i[j]),
+        ]
+    }
+
+    fn set(&mut self, k: usize, [e, f1, f2]: [C64; 3]) {
+        let (b, j) = (&mut self.blocks[k / LANES], k % LANES);
+        (b.er[j], b.ei[j]) = (e.re, e.im);
+        (b.f1r[j], b.f1i[j]) = (f1.re, f1.im);
+        (b.f2r[j], b.f2i[j]) = (f2.re, f2.im);
+    }
+
+    /// The factors of h + delta from those of h, with max |lambda| |delta| < 1e-9: the first
+    /// derivatives in h are lambda e^{lambda h}, e^{lambda h} and h phi_1(lambda h); the second
+    /// order terms are below 1e-18 relative.
+    fn shifted(&self, lambda: &[C64], h: f64) -> Factors {
+        let delta = h - self.h;
+        let mut f = self.clone();
+        f.h = h;
+        for (k, lam) in lambda.iter().enumerate() {
+            let [e, f1, f2] = self.get(k);
+            f.set(k, [e + e * lam * delta, f1 + e * delta, f2 + f1 * delta]);
+        }
+        f
+    }
+}
+
+/// Modes per block of the hot path (eight doubles: one AVX-512 register, two AVX ones).
+pub const LANES: usize = 8;
+
+/// The hot path's tables: beta by input and out by mode (so that the step runs across modes and
+/// the output pass across outputs, both in contiguous memory), modes padded to whole blocks.
+#[derive(Debug, Clone, PartialEq)]
+struct Tables {
+    /// Modes padded to a multiple of [`LANES`].
+    padded: usize,
+    /// Per block of modes, input i's drive of mode k0 + j: beta[b].re[i][j] (zero in the
+    /// padding).
+    beta: Vec<BetaBlock>,
+    /// out_re[k * OUTPUTS + o] = Re out[o][k].
+    out_re: Vec<f64>,
+    out_im: Vec<f64>,
+    /// The columns of d (rate false) and d1 (rate true) that are not zero (8 of the 12 for the
+    /// defaults): input i's feed-through to every output.
+    feed: Vec<FeedColumn>,
+}
+
+/// Every input's drive of one block of modes, by real and imaginary parts.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+struct BetaBlock {
+    re: [[f64; LANES]; INPUTS],
+    im: [[f64; LANES]; INPUTS],
+}
+
+/// Input i's (or its rate's) feed-through to every output.
+#[derive(Debug, Clone, PartialEq)]
+struct FeedColumn {
+    i: usize,
+    rate: bool,
+    column: [f64; OUTPUTS],
+}
+
+impl ForcedState {
+    /// Number of modes.
+    pub fn modes(&self) -> usize {
+        self.n
+    }
+
+    /// Amplitude of mode k.
+    pub fn zeta(&self, k: usize) -> C64 {
+        assert!(k < self.n, "mode {k} of {}", self.n);
+        C64::new(self.zr[k], self.zi[k])
+    }
+
+    /// Sets the amplitude of mode k.
+    pub fn set_zeta(&mut self, k: usize, z: C64) {
+        assert!(k < self.n, "mode {k} of {}", self.n);
+        self.zr[k] = z.re;
+        self.zi[k] = z.im;
+        self.at_rest &= z == C64::new(0.0, 0.0);
+    }
+}
+
+impl ForcedState {
+    /// True when nothing is excited: the state is zero and so are the inputs.
+    pub fn is_quiet(&self, inputs: &Inputs) -> bool {
+        self.at_rest && inputs.is_zero()
+    }
+}
+
+impl ForcedModel {
+    /// Diagonalises `r`. Fails if A has an eigenvalue with positive real part, unless
+    /// `accept_growing` (the exact model itself has growing modes).
+    pub fn new(r: &Realization, accept_growing: bool) -> Result<ForcedModel, ModelError> {
+        let n = r.n;
+        // Balance first: the states mix metres, metres per newton and the contact stiffness,
+        // so A's entries span twenty orders of magnitude; D^{-1} A D with D diagonal (powers of
+        // two, exact) has the same eigenvalues and well-scaled eigenvectors.
+        let (ab, dscale) = balance(&r.a);
+        // One Hessenberg form A = Q H Q^T for the eigenvalues and the eigenvectors (nalgebra's
+        // Schur decomposition, which would form its own, only if hqr does not converge).
+        let (q, h) = ab.clone().hessenberg().unpack();
+        let eig = hessenberg_eigenvalues(&h)
+            .unwrap_or_else(|| ab.complex_eigenvalues().iter().copied().collect());
+        let scale = eig.iter().map(|e| e.norm()).fold(0.0, f64::max);
+        let mut reps: Vec<C64> = Vec::new();
+        let mut all: Vec<C64> = Vec::new();
+        for e in eig.iter() {
+            if e.im.abs() <= 1e-12 * scale {
+                reps.push(C64::new(e.re, 0.0));
+                all.push(C64::new(e.re, 0.0));
+            } else if e.im > 0.0 {
+                reps.push(*e);
+            }
+            if !accept_growing && e.re > 0.0 {
+                return Err(ModelError::UnstableRealization { w: *e });
+            }
+        }
+        let pairs: Vec<C64> = reps.iter().copied().filter(|e| e.im != 0.0).collect();
+        if all.len() + 2 * pairs.len() != n {
+            return Err(ModelError::FitFailed {
+                what: "diagonalisation (eigenvalues not conjugate-closed)",
+            });
+        }
+        // The modes in a canonical order (by frequency, then damping), not the solver's.
+        reps.sort_by(|a, b| a.im.total_cmp(&b.im).then(b.re.total_cmp(&a.re)));
+        // Eigenvectors by inverse iteration on the Hessenberg form.
+        let hess = Hessenberg::new(n, (0..n * n).map(|k| h[(k / n, k % n)]).collect());
+        // Right and left eigenvectors of the balanced matrix, v = Q y and w = Q z (those of A
+        // are D v and D^{-1} w); everything below stays in the balanced coordinates, where
+        // they are well conditioned. With distinct eigenvalues w_j^T v_k = 0 for j != k, so the
+        // representative's row of V^{-1} is w_k^T / (w_k^T v_k), and w_k^T v_k = z_k^T y_k.
+        let m = reps.len();
+        let (mut ys_re, mut ys_im) = (DMatrix::zeros(n, m), DMatrix::zeros(n, m));
+        let (mut zs_re, mut zs_im) = (DMatrix::zeros(n, m), DMatrix::zeros(n, m));
+        let mut worst_condition = (0.0, C64::new(0.0, 0.0));
+        for (k, lam) in reps.iter().enumerate() {
+            let (y, z) = hess
+                .eigenvectors(*lam, 2)
+                .ok_or(ModelError::NoConvergence { w: *lam })?;
+            let yz: C64 = y.iter().zip(&z).map(|(a, b)| a * b).sum();
+            // |y| |z| / |z^T y| is the eigenvalue's condition number (both have largest
+            // component 1, so |y|, |z| <= sqrt(n)).
+            let dependent = yz.norm().is_nan() || yz.norm() <= 1e-10 * n as f64;
+            if dependent {
+                return Err(ModelError::FitFailed {
+                    what: "diagonalisation (eigenvectors dependent)",
+                });
+            }
+            // The eigenvalue's condition number: a nearly defective pair makes the modal sum
+            // cancel and lose digits with it (ForcedResponse then checks the modal form).
+            let ny = y.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
+            let nz = z.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
+            let cond = ny * nz / yz.norm();
+            if cond.is_nan() || cond > worst_condition.0 {
+                worst_condition = (cond, *lam);
+            }
+            let zn: Vec<C64> = z.iter().map(|c| c / yz).collect();
+            for c in 0..n {
+                ys_re[(c, k)] = y[c].re;
+                ys_im[(c, k)] = y[c].im;
+                zs_re[(c, k)] = zn[c].re;
+                zs_im[(c, k)] = zn[c].im;
+            }
+        }
+        let (vs_re, vs_im) = (&q * ys_re, &q * ys_im);
+        let (ws_re, ws_im) = (&q * zs_re, &q * zs_im);
+        // x~ = D x_bal: rows of V^{-1} D^{-1} project a state, B enters as D^{-1} B, the
+        // outputs read C D.
+        let v_inv = DMatrix::from_fn(m, n, |k, c| {
+            C64::new(ws_re[(c, k)], ws_im[(c, k)]) / dscale[c]
+        });
+        // beta = V^{-1} D^{-1} B and C D V, by real and imaginary parts.
+        let b_bal = DMatrix::from_fn(n, INPUTS, |c, i| r.b[(c, i)] / dscale[c]);
+        let (beta_re, beta_im) = (ws_re.tr_mul(&b_bal), ws_im.tr_mul(&b_bal));
+        let c_bal = DMatrix::from_fn(OUTPUTS, n, |o, c| r.c[(o, c)] * dscale[c]);
+        let (cv_re, cv_im) = (&c_bal * vs_re, &c_bal * vs_im);
+        let weight: Vec<f64> = reps
+            .iter()
+            .map(|l| if l.im != 0.0 { 2.0 } else { 1.0 })
+            .collect();
+        let out: Vec<Vec<C64>> = (0..OUTPUTS)
+            .map(|o| {
+                (0..m)
+                    .map(|k| weight[k] * C64::new(cv_re[(o, k)], cv_im[(o, k)]))
+                    .collect()
+            })
+            .collect();
+        let beta: Vec<[C64; INPUTS]> = (0..m)
+            .map(|k| std::array::from_fn(|i| C64::new(beta_re[(k, i)], beta_im[(k, i)])))
+            .collect();
+        let padded = m.div_ceil(LANES) * LANES;
+        let d: [[f64; INPUTS]; OUTPUTS] =
+            std::array::from_fn(|o| std::array::from_fn(|i| r.d[(o, i)]));
+        let d0: [[f64; INPUTS]; OUTPUTS] =
+            std::array::from_fn(|o| std::array::from_fn(|i| r.d0[(o, i)]));
+        let d1: [[f64; INPUTS]; OUTPUTS] =
+            std::array::from_fn(|o| std::array::from_fn(|i| r.d1[(o, i)]));
+        let mut beta_blocks = vec![BetaBlock::default(); padded / LANES];
+        for (k, b) in beta.iter().enumerate() {
+            for i in 0..INPUTS {
+                beta_blocks[k / LANES].re[i][k % LANES] = b[i].re;
+                beta_blocks[k / LANES].im[i][k % LANES] = b[i].im;
+            }
+        }
+        let hot = Tables {
+            padded,
+            beta: beta_blocks,
+            out_re: (0..OUTPUTS * m)
+                .map(|j| out[j % OUTPUTS][j / OUTPUTS].re)
+                .collect(),
+            out_im: (0..OUTPUTS * m)
+                .map(|j| out[j % OUTPUTS][j / OUTPUTS].im)
+                .collect(),
+            feed: (0..2 * INPUTS)
+                .map(|j| {
+                    let (i, rate) = (j / 2, j % 2 == 1);
+                    let column = std::array::from_fn(|o| if rate { d1[o][i] } else { d[o][i] });
+                    FeedColumn { i, rate, column }
+                })
+                .filter(|c| c.column.iter().any(|x| *x != 0.0))
+                .collect(),
+        };
+        Ok(ForcedModel {
+            growing: reps.iter().any(|l| l.re > 0.0),
+            lambda: reps,
+            weight,
+            beta,
+            out,
+            d,
+            d1,
+            d0,
+            hot,
+            b1: r.b1.clone(),
+            v_inv,
+            worst_condition,
+        })
+    }
+
+    /// Number of representative modes.
+    pub fn modes(&self) -> usize {
+        self.lambda.len()
+    }
+
+    /// An eigenvalue with positive real part, if the model has one (only with
+    /// `accept_growing`).
+    pub fn growing_mode(&self) -> Option<C64> {
+        self.lambda.iter().copied().find(|l| l.re > 0.0)
+    }
+
+    /// The state at rest with zero inputs.
+    pub fn quiet(&self) -> ForcedState {
+        ForcedState {
+            n: self.lambda.len(),
+            zr: vec![0.0; self.hot.padded],
+            at_rest: true,
+            zi: vec![0.0; self.hot.padded],
+            factors: None,
+            base: None,
+        }
+    }
+
+    /// The state whose physical part (vehicle q, q' and beam states) is `x` with inputs `u`:
+    /// x~ = x - B_1 u, projected on the modes.
+    pub fn from_physical(&self, x: &DVector<f64>, u: [f64; INPUTS]) -> ForcedState {
+        let uv = DVector::from_column_slice(&u);
+        let xt = x - &self.b1 * uv;
+        let zeta = &self.v_inv * xt.map(|c| C64::new(c, 0.0));
+        let mut s = self.quiet();
+        for (k, z) in zeta.iter().enumerate() {
+            s.set_zeta(k, *z);
+        }
+        s
+    }
+
+    /// Whether a step by h keeps every amplitude within the floating-point range (bounded by
+    /// |e^{lambda h}| |zeta| + |h phi_1| |beta . u| + |h^2 phi_2| |beta . u'| below 1e300), the
+    /// factors formed for it; the state's amplitudes are not changed. Checked mode by mode only
+    /// where a mode grows or an input is huge: otherwise every factor has modulus at most one
+    /// and the amplitudes stay of the inputs' size.
+    pub fn check_step(
+        &self,
+        s: &mut ForcedState,
+        inputs: &Inputs,
+        h: f64,
+    ) -> Result<(), ModelError> {
+        self.prepare(s, h);
+        let huge = inputs
+            .u
+            .iter()
+            .chain(&inputs.u_dot)
+            .any(|x| x.abs() > 1e100);
+        if !self.growing && !huge {
+            return Ok(());
+        }
+        let Some(f) = s.factors.as_ref() else {
+            unreachable!("the factors were just formed")
+        };
+        for k in 0..s.n {
+            let [e, f1, f2] = f.get(k);
+            let bu: C64 = (0..INPUTS).map(|i| self.beta[k][i] * inputs.u[i]).sum();
+            let bud: C64 = (0..INPUTS).map(|i| self.beta[k][i] * inputs.u_dot[i]).sum();
+            let bound =
+                e.norm() * s.zeta(k).norm() + f1.norm() * bu.norm() + f2.norm() * bud.norm();
+            let representable = bound < 1e300; // false for NaN too
+            if !representable {
+                return Err(ModelError::ForcedOverflow {
+                    lambda: self.lambda[k],
+                });
+            }
+        }
+        Ok(())
+    }
+
+    /// The factors of step size h in `s` (kept from the last step, shifted from a nearby one,
+    /// or formed in full).
+    fn prepare(&self, s: &mut ForcedState, h: f64) {
+        if s.factors.as_ref().map(|f| f.h) != Some(h) {
+            let near = |f: &Factors| {
+                let lam_max = self.lambda.iter().map(|l| l.norm()).fold(0.0, f64::max);
+                lam_max * (h - f.h).abs() < 1e-9
+            };
+            s.factors = Some(match &s.base {
+                Some(b) if near(b) => b.shifted(&self.lambda, h),
+                _ => {
+                    let f = Factors::new(&self.lambda, self.hot.padded, h);
+                    s.base = Some(f.clone());
+                    f
+                }
+            });
+        }
+    }
+
+    /// Advances by h with the inputs linear over the step; the inputs end at u + h u_dot.
+    /// [`ForcedModel::check_step`] says beforehand whether the amplitudes stay finite.
+    pub fn step(&self, s: &mut ForcedState, inputs: &mut Inputs, h: f64) {
+        self.prepare(s, h);
+        let Some(f) = s.factors.as_ref() else {
+            unreachable!("the factors were just formed")
+        };
+        let drive = inputs.u.iter().any(|x| *x != 0.0);
+        let ramp = inputs.u_dot.iter().any(|x| *x != 0.0);
+        if s.at_rest && !drive && !ramp {
+            return;
+        }
+        kernels::step(
+            &self.hot,
+            f,
+            &mut s.zr,
+            &mut s.zi,
+            &inputs.u,
+            &inputs.u_dot,
+            drive,
+            ramp,
+        );
+        // Without inputs the amplitudes decay until they are negligible (then zero, see the
+        // kernel), and the state is at rest again; with inputs it is not.
+        s.at_rest = !drive && !ramp && s.zr.iter().chain(&s.zi).all(|x| *x == 0.0);
+        if ramp {
+            inputs.advance(h);
+        }
+    }
+
+    /// Output `o` (a row of [`super::realization`]: a channel or the probe) of the forced part.
+    pub fn output(&self, s: &ForcedState, inputs: &Inputs, o: usize) -> f64 {
+        let mut acc: f64 = (0..s.n)
+            .map(|k| {
+                let c = self.out[o][k];
+                c.re * s.zr[k] - c.im * s.zi[k]
+            })
+            .sum();
+        let (d, d1) = (&self.d[o], &self.d1[o]);
+        for i in 0..INPUTS {
+            acc += d[i] * inputs.u[i] + d1[i] * inputs.u_dot[i];
+        }
+        acc
+    }
+
+    /// Sum of the magnitudes of the terms of output `o` (its rounding scale: two summation orders
+    /// of the same terms differ by a few ulps of this, not of the output, where modes cancel).
+    pub fn output_scale(&self, s: &ForcedState, inputs: &Inputs, o: usize) -> f64 {
+        let mut acc = 0.0;
+        for k in 0..self.lambda.len() {
+            acc += self.out[o][k].norm() * s.zeta(k).norm();
+        }
+        for i in 0..INPUTS {
+            acc += (self.d[o][i] * inputs.u[i]).abs() + (self.d1[o][i] * inputs.u_dot[i]).abs();
+        }
+        acc
+    }
+
+    /// Every output row of the forced part at once (the mode loop outside, the outputs inside:
+    /// independent sums the compiler vectorises).
+    pub fn outputs_into(&self, s: &ForcedState, inputs: &Inputs, y: &mut [f64; OUTPUTS]) {
+        kernels::outputs(
+            &self.hot,
+            &s.zr[..s.n],
+            &s.zi[..s.n],
+            &inputs.u,
+            &inputs.u_dot,
+            y,
+        );
+    }
+
+    /// d^n y_o / dt^n for n = 1, 2 (inputs linear in time: u'' = 0).
+    pub fn output_derivative(&self, s: &ForcedState, inputs: &Inputs, o: usize, order: u32) -> f64 {
+        let row = &self.out[o];
+        let mut acc = 0.0;
+        for k in 0..self.lambda.len() {
+            let b = &self.beta[k];
+            let bu: C64 = (0..INPUTS).map(|i| b[i] * inputs.u[i]).sum();
+            let mut dz = self.lambda[k] * s.zeta(k) + bu;
+            if order >= 2 {
+                let bu1: C64 = (0..INPUTS).map(|i| b[i] * inputs.u_dot[i]).sum();
+                dz = self.lambda[k] * dz + bu1;
+            }
+            acc += row[k].re * dz.re - row[k].im * dz.im;
+        }
+        if order == 1 {
+            for i in 0..INPUTS {
+                acc += self.d[o][i] * inputs.u_dot[i];
+            }
+        }
+        acc
+    }
+
+    /// The transfer of the modal model at s, for checking the diagonalisation.
+    pub fn transfer(&self, s: C64, o: usize, i: usize) -> C64 {
+        let mut h = C64::new(self.d[o][i], 0.0) + s * self.d1[o][i];
+        for k in 0..self.lambda.len() {
+            let t = self.out[o][k] * self.beta[k][i] / (self.weight[k] * (s - self.lambda[k]));
+            if self.lambda[k].im != 0.0 {
+                let t2 = (self.out[o][k] * self.beta[k][i]).conj()
+                    / (self.weight[k] * (s - self.lambda[k].conj()));
+                h += t + t2;
+            } else {
+                h += t;
+            }
+        }
+        h
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn phi2_series_and_closed_form_agree_where_they_meet() {
+        for z in [
+            C64::new(0.49, 0.0),
+            C64::new(0.0, 0.499),
+            C64::new(-0.3, 0.39),
+        ] {
+            let closed = (expm1(z) - z) / (z * z);
+            assert!((phi2(z) - closed).norm() < 1e-14, "{z}");
+        }
+        assert!((phi2(C64::new(0.0, 0.0)) - 0.5).norm() == 0.0);
+    }
+
+    fn default_model() -> ForcedModel {
+        super::super::ForcedResponse::new(&crate::Params::default(), 0.0, false)
+            .expect("forced model")
+            .model
+    }
+
+    /// A step size near the last one computed in full (up to the 1e-9 / max |lambda| the shift
+    /// is taken for): the shifted factors equal the factors computed in full for it, element by
+    /// element to the closed forms' own rounding, where the unshifted ones would be off by up
+    /// to 5e-10 relative; and a step takes them.
+    #[test]
+    fn shifted_factors_equal_factors_computed_in_full() {
+        let m = default_model();
+        let h = 1e-3;
+        let lam_max = m.lambda.iter().map(|l| l.norm()).fold(0.0, f64::max);
+        let base = Factors::new(&m.lambda, m.hot.padded, h);
+        for delta in [f64::EPSILON * h, 5e-10 / lam_max, -2e-10 / lam_max] {
+            let h2 = h + delta;
+            let shifted = base.shifted(&m.lambda, h2);
+            let full = Factors::new(&m.lambda, m.hot.padded, h2);
+            let parts = |f: &Factors| {
+                let all: Vec<[C64; 3]> = (0..m.modes()).map(|k| f.get(k)).collect();
+                [0, 1, 2].map(|p| {
+                    let part = all.iter().map(|x| x[p]);
+                    part.clone()
+                        .map(|c| c.re)
+                        .chain(part.map(|c| c.im))
+                        .collect::<Vec<f64>>()
+                })
+            };
+            for (a, b) in parts(&shifted).iter().zip(parts(&full).iter()) {
+                let scale = b.iter().fold(0.0_f64, |s, x| s.max(x.abs()));
+                for (x, y) in a.iter().zip(b) {
+                    assert!(
+                        (x - y).abs() <= 1e-14 * y.abs() + 1e-15 * scale,
+                        "delta {delta:e}: {x} vs {y}"
+                    );
+                }
+            }
+        }
+        let mut s = m.quiet();
+        let mut inputs = Inputs {
+            u: [1e-3, 0.0, 10.0, 0.0, 0.0, 5.0],
+            ..Inputs::default()
+        };
+        m.step(&mut s, &mut inputs, h);
+        m.step(&mut s, &mut inputs, h * (1.0 + 2.0 * f64::EPSILON));
+        assert_eq!(
+            s.base.as_ref().map(|f| f.h),
+            Some(h),
+            "not recomputed in full"
+        );
+        assert_eq!(
+            s.factors.as_ref().map(|f| f.h),
+            Some(h * (1.0 + 2.0 * f64::EPSILON))
+        );
+    }
+
+    /// The blocked, vectorised step equals the modal formula written with complex numbers.
+    #[test]
+    fn the_vectorised_step_is_the_modal_formula() {
+        let m = default_model();
+        let mut s = m.quiet();
+        for k in 0..m.modes() {
+            s.set_zeta(
+                k,
+                C64::new(1e-4 * (k as f64 + 1.0).sin(), 1e-4 * (k as f64).cos()),
+            );
+        }
+        let mut inputs = Inputs {
+            u: [1e-3, -2e-3, 10.0, 20.0, -30.0, 40.0],
+            u_dot: [1e-2, 0.0, 0.0, 5.0, 0.0, -3.0],
+        };
+        let (before, before_inputs) = (s.clone(), inputs);
+        let h = 7e-4;
+        m.step(&mut s, &mut inputs, h);
+        for k in 0..m.modes() {
+            let z = m.lambda[k] * h;
+            let bu: C64 = (0..INPUTS).map(|i| m.beta[k][i] * before_inputs.u[i]).sum();
+            let bud: C64 = (0..INPUTS)
+                .map(|i| m.beta[k][i] * before_inputs.u_dot[i])
+                .sum();
+            let want = z.exp() * before.zeta(k) + h * phi1(z) * bu + h * h * phi2(z) * bud;
+            let scale = before.zeta(k).norm() + (h * bu).norm() + (h * h * bud).norm();
+            assert!((s.zeta(k) - want).norm() <= 1e-14 * scale, "mode {k}");
+        }
+        for i in 0..INPUTS {
+            assert_eq!(inputs.u[i], before_inputs.u[i] + h * before_inputs.u_dot[i]);
+        }
+    }
+
+    /// After the inputs stop, the forced amplitudes decay to zero without passing through the
+    /// subnormal numbers, and the state is at rest again (nothing left to step).
+    #[test]
+    fn decayed_forced_amplitudes_become_zero_and_the_state_rests() {
+        use crate::response::NEGLIGIBLE_AMPLITUDE;
+        let m = default_model();
+        let mut s = m.quiet();
+        let mut inputs = Inputs {
+            u: [1e-3, -2e-3, 10.0, 20.0, -30.0, 40.0],
+            ..Inputs::default()
+        };
+        m.step(&mut s, &mut inputs, 1e-3);
+        inputs.u = [0.0; INPUTS];
+        assert!(!s.is_quiet(&inputs));
+        let mut k = 0;
+        while !s.is_quiet(&inputs) {
+            m.step(&mut s, &mut inputs, 0.05);
+            for part in s.zr.iter().chain(&s.zi) {
+                assert!(
+                    *part == 0.0 || part.abs() >= NEGLIGIBLE_AMPLITUDE,
+                    "{part:e}"
+                );
+            }
+            k += 1;
+            assert!(
+                k < 100_000,
+                "still not at rest after {} s",
+                f64::from(k) * 0.05
+            );
+        }
+        assert!(s.zr.iter().chain(&s.zi).all(|x| *x == 0.0));
+    }
+}

@@ -1,0 +1,483 @@
+//! `trackvehicle`: the physics core from the command line, and the FMUs of the workspace
+//! (clap; `trackvehicle help` and `trackvehicle <command> --help` list every option).
+//!
+//! ```text
+//! trackvehicle modes    [--params FILE] [--json]
+//! trackvehicle simulate [--params FILE] --t-end T --dt H [--initial FILE] --csv OUT
+//! trackvehicle frf      [--params FILE] --input NAME --output NAME --f-min F --f-max F
+//!                       --points N [--model] [--probe-xi XI] [--csv OUT]
+//! trackvehicle model-description [MODEL] | variables [MODEL] | fmus
+//! trackvehicle package MODEL --binary LIB -o OUT.fmu
+//! ```
+//!
+//! Usage errors exit 2 (clap), failures of the model or of files exit 1.
+
+mod package;
+
+use std::io::Write;
+use std::path::Path;
+use std::process::ExitCode;
+
+use clap::builder::PossibleValuesParser;
+use clap::{Parser, Subcommand};
+
+use trackvehicle::model::diagnosis::explain;
+use trackvehicle::model::forced::exact::ExactModel;
+use trackvehicle::model::forced::realization::PROBE;
+use trackvehicle::model::forced::{ForcedResponse, Input};
+use trackvehicle::model::{
+    Channel, FreeResponse, InitialOffsets, Params, Spectrum, StaticSolution, VehicleSelection,
+};
+
+/// The physics core from the command line, and the FMUs of the workspace.
+#[derive(Parser)]
+#[command(name = "trackvehicle", version, about, long_about = None)]
+struct Cli {
+    #[command(subcommand)]
+    command: Command,
+}
+
+#[derive(Subcommand)]
+enum Command {
+    /// The spectrum (every mode: frequency, damping, kind), the critical velocity and the static
+    /// part.
+    Modes {
+        #[command(flatten)]
+        params: ParamsArg,
+        /// Machine-readable output.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The free response after a release, as CSV (time and every output).
+    Simulate {
+        #[command(flatten)]
+        params: ParamsArg,
+        /// End time [s].
+        #[arg(long = "t-end", value_name = "T", value_parser = positive)]
+        t_end: f64,
+        /// Output step [s].
+        #[arg(long, value_name = "H", value_parser = positive)]
+        dt: f64,
+        /// Offsets from static equilibrium as JSON ({"z1", "z2", "Z1", "Z2", "z1_dot",
+        /// "z2_dot", "Z1_dot", "Z2_dot"}); missing keys are 0.
+        #[arg(long, value_name = "FILE")]
+        initial: Option<String>,
+        /// CSV file of the free response.
+        #[arg(long, value_name = "OUT")]
+        csv: String,
+    },
+    /// The exact frequency response from an input to an output (and with --model the stepped
+    /// model's), log-spaced, as CSV.
+    Frf {
+        #[command(flatten)]
+        params: ParamsArg,
+        /// The input.
+        #[arg(long, value_parser = PossibleValuesParser::new(Input::ALL.map(Input::name)))]
+        input: String,
+        /// An output of the FMU (carbody.z_ddot, contact1.F, ..., rail.z_probe).
+        #[arg(long, value_parser = PossibleValuesParser::new(output_names()))]
+        output: String,
+        /// Lowest frequency [Hz].
+        #[arg(long = "f-min", value_name = "F", value_parser = positive)]
+        f_min: f64,
+        /// Highest frequency [Hz].
+        #[arg(long = "f-max", value_name = "F", value_parser = positive)]
+        f_max: f64,
+        /// Number of frequencies, 2 to 1e6.
+        #[arg(long, value_name = "N", value_parser = clap::value_parser!(u32).range(2..=1_000_000))]
+        points: u32,
+        /// Also the stepped model's response (vehicle on the fitted continuum).
+        #[arg(long)]
+        model: bool,
+        /// Moving-frame position of rail.z_probe [m].
+        #[arg(long = "probe-xi", value_name = "XI", default_value_t = 0.0, value_parser = finite)]
+        probe_xi: f64,
+        /// CSV file (default: standard output).
+        #[arg(long, value_name = "OUT")]
+        csv: Option<String>,
+    },
+    /// An FMU's modelDescription.xml, from its variable table.
+    ModelDescription {
+        #[arg(default_value = "TrackVehicle", value_parser = model_names())]
+        model: String,
+    },
+    /// An FMU's variable table as markdown (docs/variables.md).
+    Variables {
+        #[arg(default_value = "TrackVehicle", value_parser = model_names())]
+        model: String,
+    },
+    /// Every FMU: identifier, crate, library, description, template (tab-separated, for
+    /// scripts/build-fmu).
+    Fmus,
+    /// An FMU's .fmu archive: the description generated from its table, LIB as its binary, its
+    /// template (paths relative to the working directory, the repository).
+    Package {
+        #[arg(value_parser = model_names())]
+        model: String,
+        /// The built shared library.
+        #[arg(long, value_name = "LIB")]
+        binary: String,
+        /// The .fmu to write.
+        #[arg(short = 'o', value_name = "OUT.fmu")]
+        out: String,
+    },
+}
+
+#[derive(clap::Args)]
+struct ParamsArg {
+    /// Parameters as JSON ({"track": {...}, "vehicle": {...}, "contact": {...}, "v", "g"});
+    /// missing keys take the defaults of shared/paper/NOTES.md.
+    #[arg(long = "params", value_name = "FILE")]
+    file: Option<String>,
+}
+
+fn positive(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() && x > 0.0 => Ok(x),
+        _ => Err("must be a finite number > 0".into()),
+    }
+}
+
+fn finite(text: &str) -> Result<f64, String> {
+    match text.parse::<f64>() {
+        Ok(x) if x.is_finite() => Ok(x),
+        _ => Err("must be a finite number".into()),
+    }
+}
+
+fn output_names() -> Vec<&'static str> {
+    let mut names: Vec<_> = Channel::ALL.iter().map(|c| c.name()).collect();
+    names.push("rail.z_probe");
+    names
+}
+
+fn model_names() -> PossibleValuesParser {
+    PossibleValuesParser::new(
+        trackvehicle::catalogue::ENTRIES
+            .iter()
+            .map(|e| e.identifier),
+    )
+}
+
+/// A failure after the arguments were parsed (exit 1; clap's usage errors exit 2).
+struct Failure(String);
+
+fn fail<T>(message: impl Into<String>) -> Result<T, Failure> {
+    Err(Failure(message.into()))
+}
+
+fn read(path: &str) -> Result<String, Failure> {
+    std::fs::read_to_string(path).or_else(|e| fail(format!("cannot read {path}: {e}")))
+}
+
+fn params(arg: &ParamsArg) -> Result<Params, Failure> {
+    let p = match arg.file.as_deref() {
+        Some(path) => Params::from_json(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))?,
+        None => Params::default(),
+    };
+    p.validate_ranges().or_else(|e| fail(e.to_string()))?;
+    Ok(p)
+}
+
+fn modes(arg: &ParamsArg, json: bool) -> Result<(), Failure> {
+    let p = params(arg)?;
+    let spectrum = Spectrum::solve(&p).or_else(|e| fail(explain(&p, e).to_string()))?;
+    let statics = StaticSolution::new(&p).or_else(|e| fail(e.to_string()))?;
+    let text = if json {
+        modes_json(&spectrum, &statics)
+    } else {
+        modes_text(&p, &spectrum, &statics)
+    };
+    println!("{text}");
+    Ok(())
+}
+
+fn modes_json(spectrum: &Spectrum, statics: &StaticSolution) -> String {
+    let frequencies: Vec<_> = spectrum
+        .modes
+        .iter()
+        .map(|m| {
+            serde_json::json!({
+                "re": m.w.re,
+                "im": m.w.im,
+                "hz": m.hz(),
+                "damping_ratio": m.damping_ratio(),
+                "kind": m.kind.as_str(),
+            })
+        })
+        .collect();
+    let selection = match &spectrum.selection {
+        VehicleSelection::FromRigidTrack => "continued from the rigid track".to_string(),
+        VehicleSelection::LeastDamped { reason } => format!("eight least damped ({reason})"),
+    };
+    let region = &spectrum.region;
+    let value = serde_json::json!({
+        "critical_velocity": spectrum.critical_velocity,
+        "count": spectrum.count,
+        "unstable": spectrum.is_unstable(),
+        "vehicle_mode_rule": selection,
+        "search_region": {
+            "re_min": region.channel.map_or(region.re_left, |c| c.re_left),
+            "re_cut_side": region.re_left,
+            "re_max": region.re_right,
+            "im_max": region.im_max,
+            "channel_half_height": region.channel.map(|c| c.half_height),
+        },
+        "frequencies": frequencies,
+        "static": {
+            "contact_force": statics.contact_force,
+            "rail_deflection": statics.rail,
+            "wheelset": statics.wheelset,
+            "carbody": statics.carbody,
+            "suspension_force": statics.suspension_force,
+        },
+    });
+    serde_json::to_string_pretty(&value).unwrap_or_default()
+}
+
+fn modes_text(p: &Params, spectrum: &Spectrum, statics: &StaticSolution) -> String {
+    let mut s = String::new();
+    let cut = &spectrum.cut;
+    s += &format!(
+        "critical velocity v_cr = {:.3} m/s (v = {} m/s, v/v_cr = {:.4})\n",
+        spectrum.critical_velocity,
+        p.v,
+        p.v / spectrum.critical_velocity
+    );
+    s += &format!(
+        "cut: Re w = {:.4} 1/s, {}\n",
+        cut.re_max,
+        match cut.gap {
+            Some(g) => format!("gap |Im w| < {g:.3} 1/s"),
+            None => "no gap".into(),
+        }
+    );
+    s += &format!(
+        "{} zeros in the search region (argument principle), vehicle modes {}\n\n",
+        spectrum.count,
+        match &spectrum.selection {
+            VehicleSelection::FromRigidTrack => "continued from the rigid track".to_string(),
+            VehicleSelection::LeastDamped { reason } =>
+                format!("= the eight least damped ({reason})"),
+        }
+    );
+    s += "        Re w [1/s]          Im w [1/s]     f [Hz]   damping   kind\n";
+    for m in &spectrum.modes {
+        s += &format!(
+            "{:>18.10} {:>19.10} {:>10.4} {:>9.5}   {}\n",
+            m.w.re,
+            m.w.im,
+            m.hz(),
+            m.damping_ratio(),
+            m.kind.as_str()
+        );
+    }
+    if spectrum.is_unstable() {
+        s += "\nWARNING: a complex frequency has a positive real part: the moving vehicle is unstable\n";
+    }
+    s += "\nstatic solution (z down)      wheel 1          wheel 2\n";
+    let rows = [
+        ("contact force [N]", statics.contact_force),
+        ("suspension force [N]", statics.suspension_force),
+        ("rail deflection [m]", statics.rail),
+        ("wheelset Z [m]", statics.wheelset),
+        ("carbody z_i [m]", statics.carbody),
+    ];
+    for (name, v) in rows {
+        s += &format!("{name:<24} {:>16.9e} {:>16.9e}\n", v[0], v[1]);
+    }
+    s
+}
+
+fn simulate(
+    arg: &ParamsArg,
+    t_end: f64,
+    dt: f64,
+    initial: Option<&str>,
+    out_path: &str,
+) -> Result<(), Failure> {
+    let p = params(arg)?;
+    let steps = (t_end / dt).round();
+    if steps > 1e8 {
+        return fail(format!(
+            "--t-end / --dt = {steps:.0} steps; at most 1e8 are written"
+        ));
+    }
+    let initial = match initial {
+        Some(path) => {
+            InitialOffsets::from_json(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))?
+        }
+        None => InitialOffsets::default(),
+    };
+    let response = FreeResponse::new(&p, &initial).or_else(|e| fail(explain(&p, e).to_string()))?;
+    let file = std::fs::File::create(out_path)
+        .or_else(|e| fail(format!("cannot create {out_path}: {e}")))?;
+    let mut w = std::io::BufWriter::new(file);
+    let io = |e: std::io::Error| Failure(format!("cannot write {out_path}: {e}"));
+    let mut header = String::from("time");
+    for c in Channel::ALL {
+        header.push(',');
+        header.push_str(c.name());
+    }
+    writeln!(w, "{header}").map_err(io)?;
+    let mut state = response.state_at(0.0);
+    for n in 0..=(steps as u64) {
+        if n > 0 {
+            state.step(dt).or_else(|e| fail(e.to_string()))?;
+        }
+        let o = response.outputs(&state);
+        let mut line = format!("{}", state.time());
+        for v in o.0 {
+            line.push(',');
+            line.push_str(&format!("{v:e}"));
+        }
+        writeln!(w, "{line}").map_err(io)?;
+    }
+    w.flush().map_err(io)?;
+    Ok(())
+}
+
+/// The frequency band and grid of `frf`.
+struct Band {
+    f_min: f64,
+    f_max: f64,
+    points: usize,
+}
+
+/// The exact frequency response (and with --model the stepped model's) as CSV.
+fn frf(
+    arg: &ParamsArg,
+    input_name: &str,
+    output_name: &str,
+    band: Band,
+    with_model: bool,
+    probe_xi: f64,
+    csv: Option<&str>,
+) -> Result<(), Failure> {
+    let p = params(arg)?;
+    let input = Input::from_name(input_name).expect("one of the possible values");
+    let row = match Channel::ALL.iter().find(|c| c.name() == output_name) {
+        Some(c) => c.index(),
+        None => PROBE,
+    };
+    let Band {
+        f_min,
+        f_max,
+        points: n,
+    } = band;
+    if f_max < f_min {
+        return fail(format!("--f-max {f_max} is below --f-min {f_min}"));
+    }
+    let exact = ExactModel::new(&p, probe_xi);
+    let model = if with_model {
+        let growing = Spectrum::solve(&p)
+            .or_else(|e| fail(e.to_string()))?
+            .modes
+            .iter()
+            .any(|m| m.w.re > 0.0);
+        Some(ForcedResponse::new(&p, probe_xi, growing).or_else(|e| fail(e.to_string()))?)
+    } else {
+        None
+    };
+    let mut text = String::from("f_hz,exact_re,exact_im");
+    if model.is_some() {
+        text.push_str(",model_re,model_im");
+    }
+    text.push('\n');
+    for j in 0..n {
+        let f = f_min * (f_max / f_min).powf(j as f64 / (n - 1) as f64);
+        let s = num_complex::Complex64::new(0.0, 2.0 * std::f64::consts::PI * f);
+        let t = exact.transfer(s).or_else(|e| fail(e.to_string()))?[input.index()];
+        let h = if row == PROBE {
+            t.probe
+        } else {
+            t.channels[row]
+        };
+        text.push_str(&format!("{f:e},{:e},{:e}", h.re, h.im));
+        if let Some(m) = &model {
+            let hm = m.model.transfer(s, row, input.index());
+            text.push_str(&format!(",{:e},{:e}", hm.re, hm.im));
+        }
+        text.push('\n');
+    }
+    match csv {
+        Some(path) => {
+            std::fs::write(path, text).or_else(|e| fail(format!("cannot write {path}: {e}")))
+        }
+        None => {
+            print!("{text}");
+            Ok(())
+        }
+    }
+}
+
+fn run(command: Command) -> Result<(), Failure> {
+    let entry = |name: &str| trackvehicle::catalogue::find(name).expect("a possible value");
+    match command {
+        Command::Modes { params, json } => modes(&params, json),
+        Command::Simulate {
+            params,
+            t_end,
+            dt,
+            initial,
+            csv,
+        } => simulate(&params, t_end, dt, initial.as_deref(), &csv),
+        Command::Frf {
+            params,
+            input,
+            output,
+            f_min,
+            f_max,
+            points,
+            model,
+            probe_xi,
+            csv,
+        } => frf(
+            &params,
+            &input,
+            &output,
+            Band {
+                f_min,
+                f_max,
+                points: points as usize,
+            },
+            model,
+            probe_xi,
+            csv.as_deref(),
+        ),
+        Command::ModelDescription { model } => {
+            print!("{}", (entry(&model).model_description)());
+            Ok(())
+        }
+        Command::Variables { model } => {
+            print!("{}", (entry(&model).variables_markdown)());
+            Ok(())
+        }
+        Command::Fmus => {
+            for e in trackvehicle::catalogue::ENTRIES {
+                println!(
+                    "{}\t{}\t{}\t{}\t{}",
+                    e.identifier, e.crate_dir, e.library, e.description_path, e.template
+                );
+            }
+            Ok(())
+        }
+        Command::Package { model, binary, out } => package::write_fmu(
+            entry(&model),
+            Path::new("."),
+            Path::new(&binary),
+            Path::new(&out),
+        )
+        .or_else(|e| fail(format!("cannot write {out}: {e}"))),
+    }
+}
+
+fn main() -> ExitCode {
+    match run(Cli::parse().command) {
+        Ok(()) => ExitCode::SUCCESS,
+        Err(Failure(message)) => {
+            eprintln!("trackvehicle: {message}");
+            ExitCode::from(1)
+        }
+    }
+}

@@ -1,0 +1,130 @@
+//! `trackvehicle package`: an FMU's .fmu archive (the zip crate; no Python, no zip tool):
+//! modelDescription.xml generated from the model's variable table, the shared library as
+//! binaries/linux64/<identifier>.so and the static content of its template directory.
+//!
+//! The archive is reproducible: entries sorted by path, every time stamp 1980-01-01 (the zip
+//! format's epoch), so the same build gives the same bytes.
+
+use std::fs::File;
+use std::io::Write;
+use std::path::{Path, PathBuf};
+
+use trackvehicle::catalogue::Entry;
+use zip::write::SimpleFileOptions;
+use zip::{CompressionMethod, DateTime, ZipWriter};
+
+/// Every regular file below `dir`, as (path inside the archive, path on disk), sorted.
+fn files_below(dir: &Path) -> std::io::Result<Vec<(String, PathBuf)>> {
+    let mut out = Vec::new();
+    let mut pending = vec![dir.to_path_buf()];
+    while let Some(d) = pending.pop() {
+        for entry in std::fs::read_dir(&d)? {
+            let path = entry?.path();
+            if path.is_dir() {
+                pending.push(path);
+            } else {
+                let inside = path.strip_prefix(dir).expect("below dir");
+                let name = inside
+                    .components()
+                    .map(|c| c.as_os_str().to_string_lossy())
+                    .collect::<Vec<_>>()
+                    .join("/");
+                out.push((name, path));
+            }
+        }
+    }
+    out.sort();
+    Ok(out)
+}
+
+/// Writes `entry`'s FMU to `out`: its generated model description, `binary` and its template
+/// (relative paths are taken from `root`, the repository).
+pub fn write_fmu(entry: &Entry, root: &Path, binary: &Path, out: &Path) -> Result<(), String> {
+    let io = |what: &str, e: &dyn std::fmt::Display| format!("{what}: {e}");
+    let library = std::fs::read(binary).map_err(|e| io(&binary.display().to_string(), &e))?;
+    let template = root.join(entry.template);
+    let mut members = vec![
+        (
+            "modelDescription.xml".to_string(),
+            (entry.model_description)().into_bytes(),
+        ),
+        (format!("binaries/linux64/{}.so", entry.identifier), library),
+    ];
+    for (name, path) in
+        files_below(&template).map_err(|e| io(&template.display().to_string(), &e))?
+    {
+        let bytes = std::fs::read(&path).map_err(|e| io(&path.display().to_string(), &e))?;
+        members.push((name, bytes));
+    }
+    members.sort_by(|a, b| a.0.cmp(&b.0));
+
+    let file = File::create(out).map_err(|e| io(&out.display().to_string(), &e))?;
+    let mut zip = ZipWriter::new(file);
+    let options = SimpleFileOptions::default()
+        .compression_method(CompressionMethod::Deflated)
+        .last_modified_time(DateTime::default())
+        .unix_permissions(0o644);
+    for (name, bytes) in &members {
+        zip.start_file(name.as_str(), options)
+            .and_then(|()| zip.write_all(bytes).map_err(Into::into))
+            .map_err(|e| io(name, &e))?;
+    }
+    zip.finish()
+        .map_err(|e| io(&out.display().to_string(), &e))?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use std::io::Read;
+
+    /// A packaged FMU holds exactly the model description (the committed one), the binary
+    /// under the identifier's name and the template's files, and packaging twice gives the
+    /// same bytes.
+    #[test]
+    fn package_holds_description_binary_and_template_reproducibly() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let dir = std::env::temp_dir().join(format!("tv-package-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let binary = dir.join("lib.so");
+        std::fs::write(&binary, b"not really a library").unwrap();
+        for entry in trackvehicle::catalogue::ENTRIES {
+            let (a, b) = (dir.join("a.fmu"), dir.join("b.fmu"));
+            write_fmu(entry, root, &binary, &a).unwrap();
+            write_fmu(entry, root, &binary, &b).unwrap();
+            assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+
+            let mut zip = zip::ZipArchive::new(File::open(&a).unwrap()).unwrap();
+            let mut names: Vec<String> =
+                zip.file_names().map(|n| n.unwrap().into_owned()).collect();
+            names.sort();
+            let so = format!("binaries/linux64/{}.so", entry.identifier);
+            assert!(
+                names.contains(&"modelDescription.xml".to_string()),
+                "{names:?}"
+            );
+            assert!(names.contains(&so), "{names:?}");
+            assert!(
+                names.contains(&"documentation/index.html".to_string()),
+                "{names:?}"
+            );
+            assert_eq!(
+                names.len(),
+                2 + files_below(&root.join(entry.template)).unwrap().len()
+            );
+
+            let mut xml = String::new();
+            zip.by_name("modelDescription.xml")
+                .unwrap()
+                .read_to_string(&mut xml)
+                .unwrap();
+            let committed = std::fs::read_to_string(root.join(entry.description_path)).unwrap();
+            assert_eq!(xml, committed, "{}", entry.identifier);
+            let mut lib = Vec::new();
+            zip.by_name(&so).unwrap().read_to_end(&mut lib).unwrap();
+            assert_eq!(lib, b"not really a library");
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
+}
