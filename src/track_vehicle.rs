@@ -754,41 +754,48 @@ impl FmuModel for TrackVehicle {
             u: saved.inputs,
             u_dot: saved.rates,
         };
+        // Every check before anything is taken from the instance: a refused state leaves the
+        // model solved for the parameters at hand (a later fmi2SetFMUstate back to an
+        // earlier state of the same parameters reuses it instead of solving again).
         self.solved = match &saved.modal {
             None => None,
             Some(raw) => {
-                let (response, forced) = match self.solved.take() {
-                    Some(s) if s.setup == self.setup => (s.response, s.forced),
-                    _ => {
-                        let s = solve(&self.setup).map_err(model_error)?;
-                        (s.response, s.forced)
-                    }
+                let fresh = match &self.solved {
+                    Some(s) if s.setup == self.setup => None,
+                    _ => Some(solve(&self.setup).map_err(model_error)?),
                 };
-                let modal = response.restore(raw).ok_or_else(|| {
+                let source = fresh
+                    .as_ref()
+                    .or(self.solved.as_ref())
+                    .expect("solved for these parameters or solved anew");
+                let modal = source.response.restore(raw).ok_or_else(|| {
                     FmuError::Model(
                         "fmi2SetFMUstate: the modal state does not fit the model".into(),
                     )
                 })?;
-                let mut solved = Solved::new(self.setup, response, modal, forced);
-                match solved.drive.as_mut() {
-                    Some(d) => {
-                        if saved.forced.len() != d.modes() {
-                            return Err(FmuError::Model(format!(
-                                "fmi2SetFMUstate: the state has {} forced-response modes, the model {}",
-                                saved.forced.len(),
-                                d.modes()
-                            )));
-                        }
-                        for (k, z) in saved.forced.iter().enumerate() {
-                            d.set_zeta(k, num_complex::Complex64::new(z[0], z[1]));
-                        }
+                match source.forced.as_ref().ok().map(|f| f.model.modes()) {
+                    Some(modes) if saved.forced.len() != modes => {
+                        return Err(FmuError::Model(format!(
+                            "fmi2SetFMUstate: the state has {} forced-response modes, the model {modes}",
+                            saved.forced.len(),
+                        )));
                     }
                     None if !saved.forced.is_empty() => {
                         return Err(FmuError::Model(
                             "fmi2SetFMUstate: the state carries a forced response the model does not have".into(),
                         ));
                     }
-                    None => {}
+                    _ => {}
+                }
+                let source = match fresh {
+                    Some(s) => s,
+                    None => self.solved.take().expect("reused"),
+                };
+                let mut solved = Solved::new(self.setup, source.response, modal, source.forced);
+                if let Some(d) = solved.drive.as_mut() {
+                    for (k, z) in saved.forced.iter().enumerate() {
+                        d.set_zeta(k, num_complex::Complex64::new(z[0], z[1]));
+                    }
                 }
                 solved.lost = solved.contact_forces(&inputs).map(|f| f < 0.0);
                 Some(solved)
@@ -911,5 +918,40 @@ impl FmuModel for TrackVehicle {
             }
         }
         Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    struct Quiet;
+
+    impl LogSink for Quiet {
+        fn is_on(&self, _: usize) -> bool {
+            false
+        }
+        fn log(&self, _: bool, _: usize, _: &str) {}
+    }
+
+    /// A state the model refuses (a forced-mode count that does not fit) leaves the model as
+    /// it was: still solved and stepping on (before, the solution was taken out before the
+    /// check and dropped with it, so the next restore had to solve again).
+    #[test]
+    fn refused_restore_keeps_the_solved_model() {
+        let mut m = TrackVehicle::new();
+        m.exit_initialization(&Quiet).expect("defaults solve");
+        let running = FmiState::StepComplete;
+        let good = m.save(running);
+        let mut bad = good.clone();
+        bad.forced.pop();
+        assert!(m.restore(running, &bad).is_err());
+        assert!(
+            m.solved.is_some(),
+            "the solution survived the refused state"
+        );
+        m.do_step(1e-3, &Quiet).expect("steps on");
+        m.restore(running, &good).expect("its own state");
+        assert_eq!(m.save(running).modal, good.modal);
     }
 }
