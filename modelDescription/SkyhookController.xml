@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SkyhookController" guid="{1b32bc29-175b-72bd-abbd-c721b68842ac}" description="Skyhook (and groundhook) damping law for the two suspension actuators of a two-axle vehicle: forces between carbody and wheelsets from the carbody bounce and pitch rates and the wheelset velocities (z positive down, compression positive), with saturation" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SkyhookController" guid="{ec3dd73c-a30c-1255-6bcd-c7b959eab2b1}" description="Skyhook (and groundhook) damping law for the two suspension actuators of a two-axle vehicle: forces between carbody and wheelsets from the carbody bounce and pitch rates and the wheelset velocities (z positive down, compression positive), with saturation" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SkyhookController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -35,13 +35,13 @@
     <ScalarVariable name="vehicle.l2" valueReference="1" description="mass centre to the trailing wheelset l2 (as TrackVehicle's)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="4.5"/>
     </ScalarVariable>
-    <ScalarVariable name="c_sky" valueReference="2" description="skyhook gain: force per absolute carbody velocity over the wheelset (&gt;= 0)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="c_sky" valueReference="2" description="skyhook gain: force per absolute carbody velocity over the wheelset (0 to 1e7)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N.s/m" displayUnit="kN.s/m" start="40000"/>
     </ScalarVariable>
-    <ScalarVariable name="c_ground" valueReference="3" description="groundhook gain: force per wheelset velocity (&gt;= 0)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="c_ground" valueReference="3" description="groundhook gain: force per wheelset velocity (0 to 1e7)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N.s/m" displayUnit="kN.s/m" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="F_max" valueReference="4" description="saturation of each actuator force (&gt; 0)" causality="parameter" variability="tunable" initial="exact">
+    <ScalarVariable name="F_max" valueReference="4" description="saturation of each actuator force (1 to 1e7)" causality="parameter" variability="tunable" initial="exact">
       <Real unit="N" displayUnit="kN" start="1000000"/>
     </ScalarVariable>
     <ScalarVariable name="carbody.z_dot" valueReference="5" description="carbody bounce velocity (down positive; TrackVehicle's carbody.z_dot)" causality="input" variability="continuous">

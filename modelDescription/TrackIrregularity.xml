@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackIrregularity" guid="{e01ef787-c8f5-1988-9bd1-7f136df06181}" description="Vertical rail-surface irregularity under the two wheels of a two-axle vehicle (down positive: a dip): cosine dip, dipped joint, sinusoid or a random profile from the German or FRA track spectra, with its rate" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackIrregularity" guid="{d8f54f32-ddbd-a05f-e78a-d2c2e638c349}" description="Vertical rail-surface irregularity under the two wheels of a two-axle vehicle (down positive: a dip): cosine dip, dipped joint, sinusoid or a random profile from the German or FRA track spectra, with its rate" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackIrregularity" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -22,28 +22,28 @@
     <ScalarVariable name="profile.kind" valueReference="0" description="profile: 0 none, 1 cosine dip, 2 dipped joint, 3 sinusoid, 4 random from a spectrum" causality="parameter" variability="fixed" initial="exact">
       <Integer start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="profile.x0" valueReference="0" description="start of the cosine dip or dipped joint; phase origin of the sinusoid" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="profile.x0" valueReference="0" description="start of the cosine dip or dipped joint; phase origin of the sinusoid (-1e6 to 1e6)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="20"/>
     </ScalarVariable>
-    <ScalarVariable name="profile.length" valueReference="1" description="length of the cosine dip or dipped joint (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="profile.length" valueReference="1" description="length of the cosine dip or dipped joint (1e-3 to 1e4)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="5"/>
     </ScalarVariable>
-    <ScalarVariable name="profile.depth" valueReference="2" description="depth of the cosine dip or dipped joint (down positive; negative: a hump)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="profile.depth" valueReference="2" description="depth of the cosine dip or dipped joint (down positive; negative: a hump; -0.1 to 0.1)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="sinusoid.amplitude" valueReference="3" description="amplitude of the sinusoid r = A sin(2 pi (x - x0) / wavelength)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sinusoid.amplitude" valueReference="3" description="amplitude of the sinusoid r = A sin(2 pi (x - x0) / wavelength) (-0.1 to 0.1)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" displayUnit="mm" start="0.001"/>
     </ScalarVariable>
-    <ScalarVariable name="sinusoid.wavelength" valueReference="4" description="wavelength of the sinusoid (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="sinusoid.wavelength" valueReference="4" description="wavelength of the sinusoid (1e-3 to 1e4)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="20"/>
     </ScalarVariable>
     <ScalarVariable name="random.spectrum" valueReference="1" description="spectrum of the random profile: 1 to 6 FRA class 1 to 6, 7 German low disturbance, 8 German high disturbance" causality="parameter" variability="fixed" initial="exact">
       <Integer start="7"/>
     </ScalarVariable>
-    <ScalarVariable name="random.lambda_min" valueReference="5" description="shortest wavelength of the random profile (&gt; 0)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="random.lambda_min" valueReference="5" description="shortest wavelength of the random profile (1e-3 to 1e4)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="random.lambda_max" valueReference="6" description="longest wavelength of the random profile (&gt; lambda_min)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="random.lambda_max" valueReference="6" description="longest wavelength of the random profile (&gt; lambda_min, up to 1e5)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="120"/>
     </ScalarVariable>
     <ScalarVariable name="random.harmonics" valueReference="2" description="number of harmonics of the random profile (1 to 100000)" causality="parameter" variability="fixed" initial="exact">
@@ -52,7 +52,7 @@
     <ScalarVariable name="random.seed" valueReference="3" description="seed of the random frequencies and phases (the same seed, the same profile)" causality="parameter" variability="fixed" initial="exact">
       <Integer start="1"/>
     </ScalarVariable>
-    <ScalarVariable name="random.scale" valueReference="7" description="factor on the one-sided spectral density (&gt;= 0; 2 reads the spectrum as two-sided)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="random.scale" valueReference="7" description="factor on the one-sided spectral density (0 to 100; 2 reads the spectrum as two-sided)" causality="parameter" variability="fixed" initial="exact">
       <Real start="1"/>
     </ScalarVariable>
     <ScalarVariable name="contact1.x" valueReference="8" description="track position of the leading contact point (TrackVehicle's contact1.x)" causality="input" variability="continuous">

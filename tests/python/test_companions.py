@@ -357,7 +357,7 @@ RESULT["F_max refused early"] = s.messages()
     assert result["kept"] == 4e4
     assert any("F_max = 0" in m for m in result["F_max refused early"])
     check_cases(result, {
-        "negative gain": ["fmi2SetReal", "c_sky = -1", ">= 0"],
+        "negative gain": ["fmi2SetReal", "c_sky = -1", "0e0 to 1e7 [N.s/m]"],
         "fixed lever": ["vehicle.l2 is a fixed parameter"],
         "input derivatives": ["fmi2SetRealInputDerivatives is not supported",
                               "canInterpolateInputs = false"],

@@ -35,15 +35,15 @@ use trackvehicle_fmi2::fmu::{
 /// The controller's parameters.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Params {
-    /// Mass centre to the leading wheelset l1 [m]. > 0. Default 4.5 (TrackVehicle's).
+    /// Mass centre to the leading wheelset l1 [m]. 0.2 to 50. Default 4.5 (TrackVehicle's).
     pub l1: f64,
-    /// Mass centre to the trailing wheelset l2 [m]. > 0. Default 4.5 (TrackVehicle's).
+    /// Mass centre to the trailing wheelset l2 [m]. 0.2 to 50. Default 4.5 (TrackVehicle's).
     pub l2: f64,
-    /// Skyhook gain c_sky [N s/m]. >= 0. Default 4e4 (module docs).
+    /// Skyhook gain c_sky [N s/m]. 0 to 1e7. Default 4e4 (module docs).
     pub c_sky: f64,
-    /// Groundhook gain on the wheelset velocity c_ground [N s/m]. >= 0. Default 0.
+    /// Groundhook gain on the wheelset velocity c_ground [N s/m]. 0 to 1e7. Default 0.
     pub c_ground: f64,
-    /// Saturation F_max [N]. > 0. Default 1e6.
+    /// Saturation F_max [N]. 1 to 1e7. Default 1e6.
     pub f_max: f64,
 }
 
@@ -58,6 +58,10 @@ impl Default for Params {
         }
     }
 }
+
+/// The largest magnitude of an input [m/s, rad/s]: far beyond any vehicle's motion (a bounce
+/// of 10 km/s), small enough that no force overflows.
+pub const INPUT_LIMIT: f64 = 1e4;
 
 /// The inputs [m/s, rad/s].
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
@@ -101,19 +105,27 @@ impl Params {
         f
     }
 
+    /// The documented range [lo, hi] of parameter `name` and its unit (docs/companions.md):
+    /// the lever arms TrackVehicle's, the gains up to 250 times the default skyhook gain, the
+    /// saturation up to TrackVehicle's actuator-force limit. With the inputs' limit
+    /// ([`INPUT_LIMIT`]) every force stays below 1e7 x 5.1e5 m/s: finite.
+    pub fn range(name: &str) -> (f64, f64, &'static str) {
+        match name {
+            "vehicle.l1" | "vehicle.l2" => (0.2, 50.0, "m"),
+            "c_sky" | "c_ground" => (0.0, 1e7, "N.s/m"),
+            _ => (1.0, 1e7, "N"),
+        }
+    }
+
     fn check(name: &'static str, x: f64) -> Result<(), FmuError> {
-        let (ok, allowed) = match name {
-            "vehicle.l1" | "vehicle.l2" => (x > 0.0, "a finite number > 0 [m]"),
-            "c_sky" | "c_ground" => (x >= 0.0, "a finite number >= 0 [N.s/m]"),
-            _ => (x > 0.0, "a finite number > 0 [N]"),
-        };
-        if ok {
+        let (lo, hi, unit) = Self::range(name);
+        if (lo..=hi).contains(&x) {
             Ok(())
         } else {
             Err(FmuError::InvalidParameter {
                 name,
                 value: x.to_string(),
-                allowed: allowed.into(),
+                allowed: format!("{lo:e} to {hi:e} [{unit}]"),
             })
         }
     }
@@ -141,6 +153,7 @@ pub enum Access {
         set: fn(&mut Params, f64),
     },
     Input {
+        name: &'static str,
         get: fn(&Inputs) -> f64,
         set: fn(&mut Inputs, f64),
     },
@@ -211,6 +224,7 @@ macro_rules! input {
             unit: Some($unit),
             display_unit: $display,
             access: Access::Input {
+                name: $name,
                 get: |$u: &Inputs| $field,
                 set: |$u: &mut Inputs, x: f64| $field = x,
             },
@@ -269,7 +283,7 @@ const ROWS: [Variable<Access>; 13] = [
         "N.s/m",
         Some("kN.s/m"),
         Tunable,
-        "skyhook gain: force per absolute carbody velocity over the wheelset (>= 0)",
+        "skyhook gain: force per absolute carbody velocity over the wheelset (0 to 1e7)",
         |p| p.c_sky
     ),
     parameter!(
@@ -277,7 +291,7 @@ const ROWS: [Variable<Access>; 13] = [
         "N.s/m",
         Some("kN.s/m"),
         Tunable,
-        "groundhook gain: force per wheelset velocity (>= 0)",
+        "groundhook gain: force per wheelset velocity (0 to 1e7)",
         |p| p.c_ground
     ),
     parameter!(
@@ -285,7 +299,7 @@ const ROWS: [Variable<Access>; 13] = [
         "N",
         Some("kN"),
         Tunable,
-        "saturation of each actuator force (> 0)",
+        "saturation of each actuator force (1 to 1e7)",
         |p| p.f_max
     ),
     input!(
@@ -463,6 +477,13 @@ impl FmuModel for SkyhookController {
     fn check(&self, row: &Access, value: Value) -> Result<(), FmuError> {
         match (row, value) {
             (Access::Parameter { name, .. }, Value::Real(x)) => Params::check(name, x),
+            (Access::Input { name, .. }, Value::Real(x)) if x.abs() > INPUT_LIMIT => {
+                Err(FmuError::InvalidArgument {
+                    function: "fmi2SetReal",
+                    what: format!("input {name} = {x:e}"),
+                    allowed: format!("a magnitude of at most {INPUT_LIMIT:e} [m/s, rad/s]"),
+                })
+            }
             _ => Ok(()),
         }
     }
@@ -509,7 +530,7 @@ impl FmuModel for SkyhookController {
         // The change of the inputs along the seed.
         let mut du = Inputs::default();
         for (k, &d) in knowns.iter().zip(dv_known) {
-            if let Access::Input { get, set } = *k {
+            if let Access::Input { get, set, .. } = *k {
                 let now = get(&du);
                 set(&mut du, now + d);
             }
@@ -685,8 +706,62 @@ mod tests {
     fn out_of_range_gains_are_refused_when_set() {
         let m = SkyhookController::new();
         let e = m.check(vr("c_sky"), Value::Real(-1.0)).unwrap_err();
-        assert!(e.to_string().contains("c_sky = -1") && e.to_string().contains(">= 0"));
+        assert!(
+            e.to_string().contains("c_sky = -1") && e.to_string().contains("0e0 to 1e7 [N.s/m]"),
+            "{e}"
+        );
         assert!(m.check(vr("F_max"), Value::Real(0.0)).is_err());
+        // Finite but absurd: before the ranges, c_sky = c_ground = 1e308 gave Inf - Inf = NaN.
+        assert!(m.check(vr("c_ground"), Value::Real(1e308)).is_err());
+        assert!(m.check(vr("vehicle.l1"), Value::Real(1e300)).is_err());
         assert!(m.check(vr("carbody.z_dot"), Value::Real(-1.0)).is_ok());
+        let e = m
+            .check(vr("carbody.z_dot"), Value::Real(1e300))
+            .unwrap_err();
+        assert!(e.to_string().contains("carbody.z_dot = 1e300"), "{e}");
+    }
+
+    /// Every corner of the parameter ranges with every input at its limit, of either sign:
+    /// the forces are finite (and within F_max), so no output can be NaN or Inf after fmi2OK.
+    #[test]
+    fn forces_are_finite_at_every_corner_of_the_ranges() {
+        let names = ["vehicle.l1", "vehicle.l2", "c_sky", "c_ground", "F_max"];
+        for corner in 0..(1u32 << names.len()) {
+            let end = |k: usize| {
+                let (lo, hi, _) = Params::range(names[k]);
+                if corner >> k & 1 == 0 {
+                    lo
+                } else {
+                    hi
+                }
+            };
+            let p = Params {
+                l1: end(0),
+                l2: end(1),
+                c_sky: end(2),
+                c_ground: end(3),
+                f_max: end(4),
+            };
+            p.validate().expect("a corner is in the ranges");
+            for signs in 0..16u32 {
+                let sign = |k: u32| {
+                    if signs >> k & 1 == 0 {
+                        INPUT_LIMIT
+                    } else {
+                        -INPUT_LIMIT
+                    }
+                };
+                let u = Inputs {
+                    z_dot: sign(0),
+                    psi_dot: sign(1),
+                    wheelset_z_dot: [sign(2), sign(3)],
+                };
+                let f = p.forces(&u);
+                for i in 0..2 {
+                    assert!(f.demanded[i].is_finite(), "{p:?} {u:?}");
+                    assert!(f.force[i].abs() <= p.f_max, "{p:?} {u:?}");
+                }
+            }
+        }
     }
 }

@@ -93,7 +93,38 @@ fn invalid(name: &'static str, value: impl std::fmt::Display, allowed: &str) -> 
     }
 }
 
+/// The largest magnitude of a contact position [m], its rate [m/s] and its second rate
+/// [m/s2]: far beyond any run (TrackVehicle's x = v t stays below 1e3 m/s x 1e5 s), small
+/// enough that r and its rates stay finite with every parameter in its range (tested).
+pub const POSITION_LIMIT: f64 = 1e9;
+pub const RATE_LIMITS: [f64; 2] = [1e4, 1e6];
+
 impl Params {
+    /// The documented range [lo, hi] of Real parameter `name` [m, or 1 for random.scale]
+    /// (docs/companions.md): a dip as deep as TrackVehicle's input limit (0.1 m), lengths
+    /// from a 1 mm defect to 10 km; random.lambda_max also above random.lambda_min.
+    pub fn range(name: &str) -> (f64, f64) {
+        match name {
+            "profile.x0" => (-1e6, 1e6),
+            "profile.depth" | "sinusoid.amplitude" => (-0.1, 0.1),
+            "random.lambda_max" => (1e-3, 1e5),
+            "random.scale" => (0.0, 100.0),
+            // profile.length, sinusoid.wavelength, random.lambda_min
+            _ => (1e-3, 1e4),
+        }
+    }
+
+    /// Whether Real parameter `name` may be `x`, or the error naming its range.
+    pub fn check(name: &'static str, x: f64) -> Result<(), FmuError> {
+        let (lo, hi) = Self::range(name);
+        if (lo..=hi).contains(&x) {
+            Ok(())
+        } else {
+            let unit = if name == "random.scale" { "" } else { " [m]" };
+            Err(invalid(name, x, &format!("{lo:e} to {hi:e}{unit}")))
+        }
+    }
+
     /// The profile of these parameters; the parameters of the chosen kind are checked.
     pub fn profile(&self) -> Result<Profile, FmuError> {
         let positive = |name, x: f64| {
@@ -349,6 +380,22 @@ impl FmuModel for TrackIrregularity {
         Ok(())
     }
 
+    /// The Real parameters' ranges and the contact positions' limit, when a value is set (and
+    /// for every value of a deserialised state).
+    fn check(&self, row: &Access, value: Value) -> Result<(), FmuError> {
+        match (*row, value) {
+            (Access::Real { name, .. }, Value::Real(x)) => Params::check(name, x),
+            (Access::Position(i), Value::Real(x)) if x.abs() > POSITION_LIMIT => {
+                Err(FmuError::InvalidArgument {
+                    function: "fmi2SetReal",
+                    what: format!("input contact{}.x = {x:e}", i + 1),
+                    allowed: format!("a magnitude of at most {POSITION_LIMIT:e} [m]"),
+                })
+            }
+            _ => Ok(()),
+        }
+    }
+
     fn set(&mut self, row: &Access, value: Value) {
         match (*row, value) {
             (Access::Real { set, .. }, Value::Real(x)) => set(&mut self.params, x),
@@ -410,6 +457,23 @@ impl FmuModel for TrackIrregularity {
                 function: "fmi2SetRealInputDerivatives",
                 what: format!("order {o}"),
                 allowed: "1 or 2 (velocity and acceleration of a contact point)".into(),
+            });
+        }
+        let limit = |o: i32| RATE_LIMITS[o as usize - 1];
+        if let Some(((_, &o), &d)) = rows
+            .iter()
+            .zip(orders)
+            .zip(values)
+            .find(|((_, &o), &d)| d.abs() > limit(o))
+        {
+            return Err(FmuError::InvalidArgument {
+                function: "fmi2SetRealInputDerivatives",
+                what: format!("a contact point's derivative of order {o} = {d:e}"),
+                allowed: format!(
+                    "a magnitude of at most {:e} [{}]",
+                    limit(o),
+                    if o == 1 { "m/s" } else { "m/s2" }
+                ),
             });
         }
         let now = self.clock.elapsed();

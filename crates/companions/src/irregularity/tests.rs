@@ -238,3 +238,102 @@ fn a_saved_state_round_trips_through_its_bytes_and_continues_identically() {
     );
     assert_eq!(short, Err(StateError::Truncated));
 }
+
+/// Finite but absurd values are refused by name with their range (before: depth = 1e300 over
+/// length = 1e-300 was accepted and its rates were Inf after fmi2OK).
+#[test]
+fn values_beyond_the_ranges_are_refused_with_the_range() {
+    let m = TrackIrregularity::new();
+    for (name, x) in [
+        ("profile.depth", 1e300),
+        ("profile.length", 1e-300),
+        ("sinusoid.wavelength", 0.0),
+        ("random.scale", 1e300),
+        ("profile.x0", -1e300),
+    ] {
+        let e = m.check(&row(name), Value::Real(x)).unwrap_err().to_string();
+        assert!(e.contains(name) && e.contains(" to "), "{e}");
+    }
+    let e = m
+        .check(&row("contact1.x"), Value::Real(1e300))
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("contact1.x = 1e300"), "{e}");
+    let mut m = TrackIrregularity::new();
+    let e = m
+        .set_input_derivatives(&[row("contact1.x")], &[1], &[1e300])
+        .unwrap_err()
+        .to_string();
+    assert!(e.contains("1e4 [m/s]"), "{e}");
+}
+
+/// Every profile kind at the corners of its parameters' ranges, read at the ends of the
+/// positions' range with the rates at their limits: r and its time derivatives up to the
+/// third are finite, so no output is NaN or Inf after fmi2OK.
+#[test]
+fn profiles_are_finite_at_the_corners_of_the_ranges() {
+    let ends = |name: &str| {
+        let (lo, hi) = Params::range(name);
+        [lo, hi]
+    };
+    let mut sets = Vec::new();
+    for kind in [1, 2] {
+        for length in ends("profile.length") {
+            for depth in ends("profile.depth") {
+                for x0 in ends("profile.x0") {
+                    sets.push(Params {
+                        kind,
+                        x0,
+                        length,
+                        depth,
+                        ..Params::default()
+                    });
+                }
+            }
+        }
+    }
+    for wavelength in ends("sinusoid.wavelength") {
+        for amplitude in ends("sinusoid.amplitude") {
+            sets.push(Params {
+                kind: 3,
+                wavelength,
+                amplitude,
+                ..Params::default()
+            });
+        }
+    }
+    let [lmin, lmax] = ends("random.lambda_min");
+    for spectrum in 1..=8 {
+        for (lambda_min, lambda_max) in [(lmin, lmax), (lmin, ends("random.lambda_max")[1])] {
+            sets.push(Params {
+                kind: 4,
+                spectrum,
+                lambda_min,
+                lambda_max,
+                scale: ends("random.scale")[1],
+                ..Params::default()
+            });
+        }
+    }
+    let limit = POSITION_LIMIT;
+    for p in sets {
+        let profile = p.profile().expect("in the ranges");
+        for x in [-limit, p.x0, p.x0 + 0.25 * p.length, 0.0, limit] {
+            for v in [RATE_LIMITS[0], -RATE_LIMITS[0]] {
+                for acc in [RATE_LIMITS[1], -RATE_LIMITS[1]] {
+                    let j = profile.jet_toward(x, v);
+                    let rates = [
+                        j[0],
+                        j[1] * v,
+                        j[2] * v * v + j[1] * acc,
+                        j[3] * v * v * v + 3.0 * j[2] * v * acc,
+                    ];
+                    assert!(
+                        rates.iter().all(|r| r.is_finite()),
+                        "{p:?} x = {x}: {rates:?}"
+                    );
+                }
+            }
+        }
+    }
+}

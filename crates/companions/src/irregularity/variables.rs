@@ -11,6 +11,7 @@ use trackvehicle_fmi2::fmu::{
 #[derive(Clone, Copy)]
 pub enum Access {
     Real {
+        name: &'static str,
         get: fn(&Params) -> f64,
         set: fn(&mut Params, f64),
     },
@@ -55,6 +56,7 @@ macro_rules! real {
             unit: Some("m"),
             display_unit: $display,
             access: Access::Real {
+                name: $name,
                 get: |$p: &Params| $field,
                 set: |$p: &mut Params, x: f64| $field = x,
             },
@@ -135,31 +137,31 @@ pub const ROWS: [Variable<Access>; 19] = [
     real!(
         "profile.x0",
         None,
-        "start of the cosine dip or dipped joint; phase origin of the sinusoid",
+        "start of the cosine dip or dipped joint; phase origin of the sinusoid (-1e6 to 1e6)",
         |p| p.x0
     ),
     real!(
         "profile.length",
         None,
-        "length of the cosine dip or dipped joint (> 0)",
+        "length of the cosine dip or dipped joint (1e-3 to 1e4)",
         |p| p.length
     ),
     real!(
         "profile.depth",
         Some("mm"),
-        "depth of the cosine dip or dipped joint (down positive; negative: a hump)",
+        "depth of the cosine dip or dipped joint (down positive; negative: a hump; -0.1 to 0.1)",
         |p| p.depth
     ),
     real!(
         "sinusoid.amplitude",
         Some("mm"),
-        "amplitude of the sinusoid r = A sin(2 pi (x - x0) / wavelength)",
+        "amplitude of the sinusoid r = A sin(2 pi (x - x0) / wavelength) (-0.1 to 0.1)",
         |p| p.amplitude
     ),
     real!(
         "sinusoid.wavelength",
         None,
-        "wavelength of the sinusoid (> 0)",
+        "wavelength of the sinusoid (1e-3 to 1e4)",
         |p| p.wavelength
     ),
     integer!(
@@ -170,13 +172,13 @@ pub const ROWS: [Variable<Access>; 19] = [
     real!(
         "random.lambda_min",
         None,
-        "shortest wavelength of the random profile (> 0)",
+        "shortest wavelength of the random profile (1e-3 to 1e4)",
         |p| p.lambda_min
     ),
     real!(
         "random.lambda_max",
         None,
-        "longest wavelength of the random profile (> lambda_min)",
+        "longest wavelength of the random profile (> lambda_min, up to 1e5)",
         |p| p.lambda_max
     ),
     integer!(
@@ -191,13 +193,14 @@ pub const ROWS: [Variable<Access>; 19] = [
     ),
     Variable {
         name: "random.scale",
-        description: "factor on the one-sided spectral density (>= 0; 2 reads the spectrum as two-sided)",
+        description: "factor on the one-sided spectral density (0 to 100; 2 reads the spectrum as two-sided)",
         causality: Causality::Parameter,
         variability: Variability::Fixed,
         ty: ScalarType::Real,
         unit: None,
         display_unit: None,
         access: Access::Real {
+            name: "random.scale",
             get: |p: &Params| p.scale,
             set: |p: &mut Params, x: f64| p.scale = x,
         },
