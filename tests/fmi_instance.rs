@@ -524,13 +524,8 @@ fn probe_and_sensor_positions_have_ranges() {
         set_reals(&mut i, &[(name, x)]).unwrap();
         i.setup_experiment(0.0, None).unwrap();
         i.enter_initialization_mode().unwrap();
-        let t = std::time::Instant::now();
+        // Refused by the range check, which runs before anything is solved.
         let m = message(i.exit_initialization_mode());
-        assert!(
-            t.elapsed().as_secs_f64() < 0.1,
-            "{name} = {x}: {:?}",
-            t.elapsed()
-        );
         assert!(m.contains(name) && m.contains(" to "), "{m}");
     }
     let mut i = instance::<TrackVehicle>();

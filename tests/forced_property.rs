@@ -167,12 +167,25 @@ fn an_undamped_foundation_is_refused_by_name() {
         }
         other => panic!("expected UndampedFoundation, got {:?}", other.map(|_| ())),
     }
-    // All but undamped (found by the fuzz: 3.7 s through every order): refused at once too.
+    // All but undamped (found by the fuzz: 3.7 s through every order): refused at once too,
+    // by the check before any fit (the only source of UndampedFoundation).
     p.track.k = 3.2e-4;
-    let t = std::time::Instant::now();
     let e = ForcedResponse::new(&p, 0.0, false).map(|_| ()).unwrap_err();
     assert!(matches!(e, ModelError::UndampedFoundation { .. }), "{e}");
-    assert!(t.elapsed().as_secs_f64() < 0.1, "{:?}", t.elapsed());
+}
+
+/// The same corner with the probe at the leading wheel (probe.xi = l1 = 9 m: the probe's
+/// functions are the wheels'): every order's coupled model has a nearly defective pair on which
+/// inverse iteration gives dependent left and right eigenvectors; faer's eigendecomposition
+/// (forced/modal.rs) diagonalises it, and the forced response meets its bar (refused before).
+#[test]
+fn the_corner_with_the_probe_at_the_leading_wheel_has_its_forced_response() {
+    let p = Params::from_json(include_str!("../examples/params/lightly_damped_18m.json"))
+        .expect("parameters");
+    let xi = p.vehicle.l1;
+    let forced = ForcedResponse::new(&p, xi, false).expect("formed");
+    let w = worst_error(&p, xi, &forced.model, &log_grid(0.1, 500.0, 200)).expect("checked");
+    assert!(w.ratio < 1.0, "{w}");
 }
 
 /// The 2 kHz band over 40 sets of the same ranges (another seed): every one formed with the

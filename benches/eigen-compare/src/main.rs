@@ -5,6 +5,9 @@
 //! (environment, default 500 Hz, the product's band), each input-output pair against the
 //! largest |H| of its band (the accuracy bar is 1e-3).
 
+// Index loops over outputs and inputs mirror H[o][i].
+#![allow(clippy::needless_range_loop)]
+
 use std::time::Instant;
 
 use faer::linalg::solvers::DenseSolveCore;
@@ -86,32 +89,21 @@ fn worst(r: &Realization, modal: impl Fn(C64) -> [[C64; INPUTS]; OUTPUTS]) -> f6
             C64::new(0.0, 2.0 * std::f64::consts::PI * f)
         })
         .collect();
-    let exact: Vec<DMatrix<C64>> = grid.iter().map(|s| r.transfer(*s)).collect();
-    let model: Vec<[[C64; INPUTS]; OUTPUTS]> = grid.iter().map(|s| modal(*s)).collect();
-    let outputs = CHECKED.iter().map(|c| c.index()).chain([PROBE]);
-    let mut worst = 0.0f64;
-    for o in outputs {
-        let scale = exact
-            .iter()
-            .flat_map(|h| (0..INPUTS).map(move |i| h[(o, i)].norm()))
-            .fold(0.0, f64::max);
-        for i in 0..INPUTS {
-            let hmax = exact.iter().map(|h| h[(o, i)].norm()).fold(0.0, f64::max);
-            for (he, hm) in exact.iter().zip(&model) {
-                let he = he[(o, i)];
-                let allow = if hmax < 1e-9 * scale {
-                    1e-4 * scale
-                } else {
-                    (0.01 * he.norm()).max(1e-3 * hmax)
-                };
-                let ratio = (hm[o][i] - he).norm() / allow;
-                if ratio.is_nan() || ratio > worst {
-                    worst = ratio;
+    let exact: Vec<[[C64; INPUTS]; OUTPUTS]> = grid
+        .iter()
+        .map(|s| {
+            let t = r.transfer(*s);
+            let mut h = [[C64::new(0.0, 0.0); INPUTS]; OUTPUTS];
+            for (o, row) in h.iter_mut().enumerate() {
+                for (i, x) in row.iter_mut().enumerate() {
+                    *x = t[(o, i)];
                 }
             }
-        }
-    }
-    worst
+            h
+        })
+        .collect();
+    let model: Vec<[[C64; INPUTS]; OUTPUTS]> = grid.iter().map(|s| modal(*s)).collect();
+    ratio(&exact, &model)
 }
 
 fn sets() -> Vec<(&'static str, Params)> {
@@ -143,7 +135,118 @@ fn sets() -> Vec<(&'static str, Params)> {
     ]
 }
 
+/// `corner FILE XI`: the set of FILE with the probe at XI, every fit the adaptive search
+/// offers (the order growing to its end): whether the hand-written modal form forms, faer's
+/// modal form against the realization's direct solve, and that realization against the exact
+/// model (the product's measure, 0.1-500 Hz).
+fn corner(file: &str, xi: f64) {
+    use trackvehicle_model::forced::accuracy::log_grid;
+    use trackvehicle_model::forced::continuum::{fit_beam_with, FitSettings, Refusal};
+    use trackvehicle_model::forced::exact::ExactModel;
+    let p = Params::from_json(&std::fs::read_to_string(file).expect("a parameter file"))
+        .expect("parameters");
+    let exact = ExactModel::new(&p, xi);
+    let freqs = log_grid(0.1, 500.0, 200);
+    let grid: Vec<C64> = freqs
+        .iter()
+        .map(|f| C64::new(0.0, 2.0 * std::f64::consts::PI * f))
+        .collect();
+    let exact_h: Vec<[[C64; INPUTS]; OUTPUTS]> = grid
+        .iter()
+        .map(|s| {
+            let t = exact.transfer(*s).expect("exact transfer");
+            let mut h = [[C64::new(0.0, 0.0); INPUTS]; OUTPUTS];
+            for (i, ti) in t.iter().enumerate() {
+                for o in 0..OUTPUTS {
+                    h[o][i] = if o == PROBE { ti.probe } else { ti.channels[o] };
+                }
+            }
+            h
+        })
+        .collect();
+    println!(
+        "| pairs | states | ours | faer modal vs direct | direct vs exact | faer modal vs exact |"
+    );
+    println!("|---|---|---|---|---|---|");
+    let _ = fit_beam_with(&p, xi, &FitSettings::default(), |fit| {
+        let r = Realization::new(&p, &fit.fit);
+        let ours = match ForcedModel::new(&r, false) {
+            Ok(_) => "formed".to_string(),
+            Err(e) => e.to_string(),
+        };
+        let (ab, dscale) = balance(&r.a);
+        let direct: Vec<[[C64; INPUTS]; OUTPUTS]> = grid
+            .iter()
+            .map(|s| {
+                let t = r.transfer(*s);
+                let mut h = [[C64::new(0.0, 0.0); INPUTS]; OUTPUTS];
+                for o in 0..OUTPUTS {
+                    for i in 0..INPUTS {
+                        h[o][i] = t[(o, i)];
+                    }
+                }
+                h
+            })
+            .collect();
+        let (faer_direct, faer_exact) = match faer_modal(&ab) {
+            Some(m) => {
+                let modal: Vec<_> = grid
+                    .iter()
+                    .map(|s| faer_transfer(&r, &dscale, &m, *s))
+                    .collect();
+                (
+                    format!("{:.1e}", ratio(&direct, &modal)),
+                    format!("{:.1e}", ratio(&exact_h, &modal)),
+                )
+            }
+            None => ("no convergence".into(), String::new()),
+        };
+        println!(
+            "| {} | {} | {ours} | {faer_direct} | {:.1e} | {faer_exact} |",
+            fit.fit.order() / 2,
+            r.n,
+            ratio(&exact_h, &direct)
+        );
+        Err::<(), _>(Refusal::Retry(trackvehicle_model::ModelError::FitFailed {
+            what: "shown",
+        }))
+    });
+}
+
+/// The product's measure of `model` against `reference` on a common grid (see [`worst`]).
+fn ratio(reference: &[[[C64; INPUTS]; OUTPUTS]], model: &[[[C64; INPUTS]; OUTPUTS]]) -> f64 {
+    let outputs = CHECKED.iter().map(|c| c.index()).chain([PROBE]);
+    let mut worst = 0.0f64;
+    for o in outputs {
+        let scale = reference
+            .iter()
+            .flat_map(|h| h[o].iter().map(|x| x.norm()))
+            .fold(0.0, f64::max);
+        for i in 0..INPUTS {
+            let hmax = reference.iter().map(|h| h[o][i].norm()).fold(0.0, f64::max);
+            for (he, hm) in reference.iter().zip(model) {
+                let he = he[o][i];
+                let allow = if hmax < 1e-9 * scale {
+                    1e-4 * scale
+                } else {
+                    (0.01 * he.norm()).max(1e-3 * hmax)
+                };
+                let r = (hm[o][i] - he).norm() / allow;
+                if r.is_nan() || r > worst {
+                    worst = r;
+                }
+            }
+        }
+    }
+    worst
+}
+
 fn main() {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    if args.first().map(String::as_str) == Some("corner") {
+        corner(&args[1], args[2].parse().expect("XI"));
+        return;
+    }
     println!(
         "| set | states | ours: modal form [ms] | faer: eigen + LU inverse [ms] | nalgebra: Schur eigenvalues only [ms] | ours: worst error / allowance | faer: worst error / allowance | max eigenvalue difference / max abs |"
     );

@@ -14,6 +14,7 @@ pub mod eigen;
 pub mod exact;
 pub mod fit;
 mod householder;
+mod modal;
 pub mod realization;
 pub mod stepper;
 

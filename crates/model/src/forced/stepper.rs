@@ -17,7 +17,8 @@
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64 as C64;
 
-use super::eigen::{balance, hessenberg_eigenvalues, Hessenberg};
+use super::eigen::balance;
+use super::modal::{diagonalise, Diagonal};
 use super::realization::{Realization, OUTPUTS};
 use super::INPUTS;
 use crate::cmath::{expm1, phi1};
@@ -248,74 +249,15 @@ impl ForcedModel {
         // so A's entries span twenty orders of magnitude; D^{-1} A D with D diagonal (powers of
         // two, exact) has the same eigenvalues and well-scaled eigenvectors.
         let (ab, dscale) = balance(&r.a);
-        // One Hessenberg form A = Q H Q^T for the eigenvalues and the eigenvectors (nalgebra's
-        // Schur decomposition, which would form its own, only if hqr does not converge).
-        let (q, h) = ab.clone().hessenberg().unpack();
-        let eig = hessenberg_eigenvalues(&h)
-            .unwrap_or_else(|| ab.complex_eigenvalues().iter().copied().collect());
-        let scale = eig.iter().map(|e| e.norm()).fold(0.0, f64::max);
-        let mut reps: Vec<C64> = Vec::new();
-        let mut all: Vec<C64> = Vec::new();
-        for e in eig.iter() {
-            if e.im.abs() <= 1e-12 * scale {
-                reps.push(C64::new(e.re, 0.0));
-                all.push(C64::new(e.re, 0.0));
-            } else if e.im > 0.0 {
-                reps.push(*e);
-            }
-            if !accept_growing && e.re > 0.0 {
-                return Err(ModelError::UnstableRealization { w: *e });
-            }
-        }
-        let pairs: Vec<C64> = reps.iter().copied().filter(|e| e.im != 0.0).collect();
-        if all.len() + 2 * pairs.len() != n {
-            return Err(ModelError::FitFailed {
-                what: "diagonalisation (eigenvalues not conjugate-closed)",
-            });
-        }
-        // The modes in a canonical order (by frequency, then damping), not the solver's.
-        reps.sort_by(|a, b| a.im.total_cmp(&b.im).then(b.re.total_cmp(&a.re)));
-        // Eigenvectors by inverse iteration on the Hessenberg form.
-        let hess = Hessenberg::new(n, (0..n * n).map(|k| h[(k / n, k % n)]).collect());
-        // Right and left eigenvectors of the balanced matrix, v = Q y and w = Q z (those of A
-        // are D v and D^{-1} w); everything below stays in the balanced coordinates, where
-        // they are well conditioned. With distinct eigenvalues w_j^T v_k = 0 for j != k, so the
-        // representative's row of V^{-1} is w_k^T / (w_k^T v_k), and w_k^T v_k = z_k^T y_k.
+        let Diagonal {
+            reps,
+            vs_re,
+            vs_im,
+            ws_re,
+            ws_im,
+            worst_condition,
+        } = diagonalise(&ab, accept_growing)?;
         let m = reps.len();
-        let (mut ys_re, mut ys_im) = (DMatrix::zeros(n, m), DMatrix::zeros(n, m));
-        let (mut zs_re, mut zs_im) = (DMatrix::zeros(n, m), DMatrix::zeros(n, m));
-        let mut worst_condition = (0.0, C64::new(0.0, 0.0));
-        for (k, lam) in reps.iter().enumerate() {
-            let (y, z) = hess
-                .eigenvectors(*lam, 2)
-                .ok_or(ModelError::NoConvergence { w: *lam })?;
-            let yz: C64 = y.iter().zip(&z).map(|(a, b)| a * b).sum();
-            // |y| |z| / |z^T y| is the eigenvalue's condition number (both have largest
-            // component 1, so |y|, |z| <= sqrt(n)).
-            let dependent = yz.norm().is_nan() || yz.norm() <= 1e-10 * n as f64;
-            if dependent {
-                return Err(ModelError::FitFailed {
-                    what: "diagonalisation (eigenvectors dependent)",
-                });
-            }
-            // The eigenvalue's condition number: a nearly defective pair makes the modal sum
-            // cancel and lose digits with it (ForcedResponse then checks the modal form).
-            let ny = y.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
-            let nz = z.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
-            let cond = ny * nz / yz.norm();
-            if cond.is_nan() || cond > worst_condition.0 {
-                worst_condition = (cond, *lam);
-            }
-            let zn: Vec<C64> = z.iter().map(|c| c / yz).collect();
-            for c in 0..n {
-                ys_re[(c, k)] = y[c].re;
-                ys_im[(c, k)] = y[c].im;
-                zs_re[(c, k)] = zn[c].re;
-                zs_im[(c, k)] = zn[c].im;
-            }
-        }
-        let (vs_re, vs_im) = (&q * ys_re, &q * ys_im);
-        let (ws_re, ws_im) = (&q * zs_re, &q * zs_im);
         // x~ = D x_bal: rows of V^{-1} D^{-1} project a state, B enters as D^{-1} B, the
         // outputs read C D.
         let v_inv = DMatrix::from_fn(m, n, |k, c| {
