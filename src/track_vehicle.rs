@@ -872,13 +872,29 @@ impl FmuModel for TrackVehicle {
         dv_known: &[f64],
         dv_unknown: &mut [f64],
     ) -> Result<(), FmuError> {
-        if let Some(k) = knowns.iter().position(|a| !matches!(a, Access::Input(_))) {
+        let by_parameters = knowns.iter().any(|a| matches!(a, Access::Setup { .. }));
+        if let Some(k) = knowns
+            .iter()
+            .position(|a| !matches!(a, Access::Input(_) | Access::Setup { .. }))
+        {
             return Err(FmuError::InvalidArgument {
                 function: "fmi2GetDirectionalDerivative",
-                what: format!("known {k} is not an input"),
-                allowed: "inputs as knowns (outputs with respect to inputs)".into(),
+                what: format!("known {k} is neither an input nor a Real parameter"),
+                allowed: "inputs, and in Initialization Mode Real parameters".into(),
             });
         }
+        if by_parameters && state != FmiState::InitializationMode {
+            return Err(FmuError::InvalidArgument {
+                function: "fmi2GetDirectionalDerivative",
+                what: "a parameter as known after Initialization Mode".into(),
+                allowed: "inputs as knowns".into(),
+            });
+        }
+        let by_setup = if by_parameters {
+            Some(self.derivative_by_parameters(unknowns, knowns, dv_known)?)
+        } else {
+            None
+        };
         self.view(state)?;
         let Some(s) = self.solved.as_ref() else {
             return Err(FmuError::Model("the model is not solved".into()));
@@ -895,7 +911,7 @@ impl FmuModel for TrackVehicle {
                 )))
             }
         };
-        for (dv, row) in dv_unknown.iter_mut().zip(unknowns) {
+        for (j, (dv, row)) in dv_unknown.iter_mut().zip(unknowns).enumerate() {
             let o = match row {
                 Access::Channel(c) => Some(c.index()),
                 Access::Probe => Some(PROBE),
@@ -916,8 +932,106 @@ impl FmuModel for TrackVehicle {
                     }
                 }
             }
+            if let Some(by_setup) = &by_setup {
+                *dv += by_setup[j];
+            }
         }
         Ok(())
+    }
+}
+
+impl TrackVehicle {
+    /// `unknowns` (outputs) at the release for `setup`, with the current inputs: what
+    /// fmi2GetReal reads in Initialization Mode.
+    fn release_outputs(&self, setup: Setup, unknowns: &[Access]) -> Result<Vec<f64>, FmuError> {
+        let mut m = TrackVehicle {
+            setup,
+            inputs: self.inputs,
+            solved: None,
+            unsolvable: None,
+            released: false,
+        };
+        let mut out = vec![0.0; unknowns.len()];
+        m.read(FmiState::InitializationMode, unknowns, &mut out)?;
+        Ok(out)
+    }
+
+    /// The derivative of the release's `unknowns` along the parameters' part of the seed
+    /// (`knowns` that are parameters, with their `dv_known`): the closed form differentiated
+    /// numerically, by central differences of the whole solution (spectrum, static part, modal
+    /// constants) along the seed with one Richardson step, D = (4 D(t/2) - D(t)) / 3, error
+    /// O(t^4); t moves each parameter by 1e-4 of its value (1e-4 in its unit where the value is
+    /// 0), and is halved until the four points are in the parameters' ranges; at the end of a
+    /// range the one-sided second-order difference is used instead.
+    fn derivative_by_parameters(
+        &self,
+        unknowns: &[Access],
+        knowns: &[Access],
+        dv_known: &[f64],
+    ) -> Result<Vec<f64>, FmuError> {
+        // (read, write, seed) of each parameter the seed moves.
+        type Along = (fn(&Setup) -> f64, fn(&mut Setup, f64), f64);
+        let seed: Vec<Along> = knowns
+            .iter()
+            .zip(dv_known)
+            .filter_map(|(k, &d)| match *k {
+                Access::Setup { get, set } if d != 0.0 => Some((get, set, d)),
+                _ => None,
+            })
+            .collect();
+        if seed.is_empty() {
+            return Ok(vec![0.0; unknowns.len()]);
+        }
+        let along = |t: f64| {
+            let mut s = self.setup;
+            for &(get, set, d) in &seed {
+                set(&mut s, get(&self.setup) + t * d);
+            }
+            s
+        };
+        let mut t = seed
+            .iter()
+            .map(|&(get, _, d)| {
+                let x = get(&self.setup).abs();
+                1e-4 * if x > 0.0 { x } else { 1.0 } / d.abs()
+            })
+            .fold(f64::INFINITY, f64::min);
+        let valid = |t: f64| along(t).validate().is_ok();
+        let y = |t: f64| self.release_outputs(along(t), unknowns);
+        let mut halvings = 0;
+        while !(valid(t) && valid(-t)) && halvings < 8 {
+            t *= 0.5;
+            halvings += 1;
+        }
+        let central = valid(t) && valid(-t);
+        let direction = if central || valid(t) { 1.0 } else { -1.0 };
+        let one_sided = valid(direction * t) && valid(direction * 0.5 * t);
+        if !(central || one_sided) {
+            return Err(FmuError::InvalidArgument {
+                function: "fmi2GetDirectionalDerivative",
+                what: "a seed that leaves the parameters' ranges both ways".into(),
+                allowed: "a seed along which the parameters stay in their ranges".into(),
+            });
+        }
+        let (a, b, c, e) = if central {
+            (y(t)?, y(-t)?, y(0.5 * t)?, y(-0.5 * t)?)
+        } else {
+            let h = direction * t;
+            (y(h)?, y(0.5 * h)?, y(0.0)?, Vec::new())
+        };
+        Ok((0..unknowns.len())
+            .map(|j| {
+                if central {
+                    let d_t = (a[j] - b[j]) / (2.0 * t);
+                    let d_half = (c[j] - e[j]) / t;
+                    (4.0 * d_half - d_t) / 3.0
+                } else {
+                    // f'(0) = (-3 f(0) + 4 f(h/2) - f(h)) / h.
+                    let h = direction * t;
+                    (-3.0 * c[j] + 4.0 * b[j] - a[j]) / h
+                }
+            })
+            .collect())
     }
 }
 

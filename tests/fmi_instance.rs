@@ -534,3 +534,41 @@ fn probe_and_sensor_positions_have_ranges() {
     i.enter_initialization_mode().unwrap();
     assert!(i.exit_initialization_mode().is_ok());
 }
+
+/// fmi2GetDirectionalDerivative takes parameters as knowns in Initialization Mode (the initial
+/// unknowns depend on them) and refuses them afterwards, saying so; the companions answer with
+/// their own derivative (SkyhookController: the law's, exactly).
+#[test]
+fn parameters_are_knowns_of_directional_derivatives_in_initialization_mode_only() {
+    let mut i = instance::<TrackVehicle>();
+    i.setup_experiment(0.0, None).unwrap();
+    i.enter_initialization_mode().unwrap();
+    let unknowns = [vr::<TrackVehicle>("contact1.F")];
+    let mut d = [0.0];
+    i.directional_derivative(&unknowns, &[vr::<TrackVehicle>("g")], &[1.0], &mut d)
+        .expect("a parameter as known in Initialization Mode");
+    // The lever rule: the wheelset and half the carbody (the defaults are symmetric).
+    let q = trackvehicle_model::Params::default().vehicle;
+    assert!((d[0] - (q.m1 + 0.5 * q.m)).abs() < 1e-8 * d[0], "{}", d[0]);
+    i.exit_initialization_mode().unwrap();
+    let m =
+        message(i.directional_derivative(&unknowns, &[vr::<TrackVehicle>("g")], &[1.0], &mut d));
+    assert!(
+        m.contains("g (value reference") && m.contains("parameters only in Initialization Mode"),
+        "{m}"
+    );
+
+    let mut s = instance::<SkyhookController>();
+    s.setup_experiment(0.0, None).unwrap();
+    s.enter_initialization_mode().unwrap();
+    set_reals(&mut s, &[("carbody.z_dot", 0.1)]).unwrap();
+    let mut f = [0.0];
+    s.directional_derivative(
+        &[vr::<SkyhookController>("actuator1.F")],
+        &[vr::<SkyhookController>("c_sky")],
+        &[1.0],
+        &mut f,
+    )
+    .expect("a parameter as known");
+    assert!((f[0] - 0.1).abs() < 1e-15, "d F / d c_sky = zdot: {}", f[0]);
+}

@@ -278,3 +278,97 @@ fn directional_derivatives_in_initialization_mode_are_those_of_the_release() {
         }
     }
 }
+
+/// fmi2GetDirectionalDerivative in Initialization Mode with a parameter as known: for every
+/// Real parameter of TrackVehicle, the derivative of every output at the release equals a
+/// central difference of the outputs read there (step 1e-5 of the value, without the model's
+/// Richardson step: a scheme of its own), and d/dg of the static contact forces is the mass
+/// each carries by the lever rule (an analytic check).
+#[test]
+fn directional_derivatives_by_parameters_in_initialization_mode() {
+    let rows = TrackVehicle::table().rows();
+    let outputs: Vec<&Variable<_>> = rows
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.ty == ScalarType::Real)
+        .collect();
+    let accesses: Vec<_> = outputs.iter().map(|v| v.access).collect();
+    // A release from offsets, so that velocities and accelerations move with the parameters.
+    let start = |m: &mut TrackVehicle| {
+        for (name, x) in [
+            ("initial.z1", 2e-3),
+            ("initial.z2", 1e-3),
+            ("initial.Z1_dot", 0.01),
+        ] {
+            let v = rows.iter().find(|r| r.name == name).expect("a parameter");
+            m.set(&v.access, Value::Real(x));
+        }
+    };
+    let mut checked = 0;
+    for p in rows
+        .iter()
+        .filter(|v| v.causality == Causality::Parameter && v.ty == ScalarType::Real)
+    {
+        let mut m = TrackVehicle::new();
+        start(&mut m);
+        let mut x = [0.0];
+        m.get_real(INIT, &[p.access], &mut x).expect("readable");
+        let mut derivative = vec![0.0; accesses.len()];
+        m.directional_derivative(INIT, &accesses, &[p.access], &[1.0], &mut derivative)
+            .unwrap_or_else(|e| panic!("d / d {}: {e}", p.name));
+        let h = if x[0] == 0.0 { 1e-5 } else { 1e-5 * x[0].abs() };
+        let at = |value: f64| {
+            let mut m = TrackVehicle::new();
+            start(&mut m);
+            m.set(&p.access, Value::Real(value));
+            let mut y = vec![0.0; accesses.len()];
+            m.get_real(INIT, &accesses, &mut y).ok().map(|()| y)
+        };
+        let (Some(up), Some(down)) = (at(x[0] + h), at(x[0] - h)) else {
+            // At the end of its range (forced.band = 500 Hz): the model's one-sided
+            // difference, not checked here.
+            continue;
+        };
+        for (k, v) in outputs.iter().enumerate() {
+            let difference = (up[k] - down[k]) / (2.0 * h);
+            let size = up[k].abs().max(down[k].abs());
+            // The solution is smooth in the parameters to about 2e-11 of its size (measured:
+            // wheelset1.Z_ddot = 2.07 m/s2 against vehicle.l1; root refinement and modal
+            // constants), which over the step is the difference's noise (1e-10, five times
+            // that); outputs that are zero at the release (a velocity of the offsets') carry
+            // the modal sums' rounding of the released motion (1e-16 of its 0.01 m/s), below
+            // 1e-10 of 1e-4. The step's own truncation, O(h^2) = 1e-10 relative, is far below
+            // the 1e-6.
+            let floor = 1e-10 * size.max(1e-4) / h;
+            assert!(
+                (difference - derivative[k]).abs() <= 1e-6 * difference.abs() + floor,
+                "d {} / d {}: {:e}, the difference {difference:e} (output {size:e})",
+                v.name,
+                p.name,
+                derivative[k]
+            );
+        }
+        if p.name == "g" {
+            // The static force balance: each contact carries its wheelset and the carbody's
+            // share by the lever rule, plus g-independent terms (the drag/traction moment), so
+            // d F_i / d g = m_i + m l_j / (l1 + l2), j the other wheel.
+            let q = trackvehicle::model::Params::default().vehicle;
+            for (name, exact) in [
+                ("contact1.F", q.m1 + q.m * q.l2 / (q.l1 + q.l2)),
+                ("contact2.F", q.m2 + q.m * q.l1 / (q.l1 + q.l2)),
+            ] {
+                let mut m = TrackVehicle::new();
+                let mut d = vec![0.0; accesses.len()];
+                m.directional_derivative(INIT, &accesses, &[p.access], &[1.0], &mut d)
+                    .expect("derivative");
+                let k = outputs.iter().position(|v| v.name == name).expect(name);
+                assert!(
+                    (d[k] - exact).abs() <= 1e-9 * exact,
+                    "d {name} / d g = {:e}, the lever rule {exact:e}",
+                    d[k]
+                );
+            }
+        }
+        checked += 1;
+    }
+    assert!(checked >= 30, "{checked} parameters checked");
+}

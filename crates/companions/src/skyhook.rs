@@ -525,24 +525,47 @@ impl FmuModel for SkyhookController {
         dv_known: &[f64],
         dv_unknown: &mut [f64],
     ) -> Result<(), FmuError> {
-        let p = self.params;
-        let forces = p.forces(&self.inputs);
-        // The change of the inputs along the seed.
+        let (p, u) = (self.params, self.inputs);
+        let forces = p.forces(&u);
+        // The change of the inputs and (in Initialization Mode) of the parameters along the
+        // seed.
         let mut du = Inputs::default();
+        let mut dp = Params {
+            l1: 0.0,
+            l2: 0.0,
+            c_sky: 0.0,
+            c_ground: 0.0,
+            f_max: 0.0,
+        };
         for (k, &d) in knowns.iter().zip(dv_known) {
-            if let Access::Input { get, set, .. } = *k {
-                let now = get(&du);
-                set(&mut du, now + d);
+            match *k {
+                Access::Input { get, set, .. } => {
+                    let now = get(&du);
+                    set(&mut du, now + d);
+                }
+                Access::Parameter { get, set, .. } => {
+                    let now = get(&dp);
+                    set(&mut dp, now + d);
+                }
+                _ => return Err(wrong_type()),
             }
         }
-        for (u, o) in unknowns.iter().zip(dv_unknown.iter_mut()) {
-            let Access::Force(i) = *u else {
+        for (row, o) in unknowns.iter().zip(dv_unknown.iter_mut()) {
+            let Access::Force(i) = *row else {
                 return Err(wrong_type());
             };
+            // The law's exact derivative: F_i = clamp(c_sky zdot_i - c_ground Z_dot_i,
+            // -F_max, F_max), zdot_i = z_dot - L_i psi_dot with L_1 = l1, L_2 = -l2.
             *o = if forces.saturated[i] {
-                0.0
+                forces.demanded[i].signum() * dp.f_max
             } else {
+                let zdot = u.z_dot - p.lever(i) * u.psi_dot;
+                // dL_1 = dl1, dL_2 = -dl2.
+                let dlever = dp.lever(i);
                 p.c_sky * (du.z_dot - p.lever(i) * du.psi_dot) - p.c_ground * du.wheelset_z_dot[i]
+                    + dp.c_sky * zdot
+                    - dp.c_ground * u.wheelset_z_dot[i]
+                    - p.c_sky * dlever * u.psi_dot
             };
         }
         Ok(())
@@ -699,6 +722,56 @@ mod tests {
                 "{i}: {fd} vs {}",
                 got[i]
             );
+        }
+    }
+
+    /// In Initialization Mode the parameters are knowns too: the derivative of each force by
+    /// each parameter equals the central difference of the law (linear in each parameter away
+    /// from saturation: exact to rounding), saturated as well.
+    #[test]
+    fn the_directional_derivative_by_a_parameter_is_that_of_the_law() {
+        let names = ["vehicle.l1", "vehicle.l2", "c_sky", "c_ground", "F_max"];
+        let forces = [vr("actuator1.F"), vr("actuator2.F")];
+        for (f_max, saturated) in [(1e6, false), (100.0, true)] {
+            let mut m = SkyhookController::new();
+            m.params.f_max = f_max;
+            m.params.c_ground = 5e3;
+            m.inputs = Inputs {
+                z_dot: 0.03,
+                psi_dot: -0.004,
+                wheelset_z_dot: [0.01, -0.02],
+            };
+            assert_eq!(m.params.forces(&m.inputs).saturated[0], saturated);
+            for name in names {
+                let mut got = [0.0; 2];
+                m.directional_derivative(
+                    FmiState::InitializationMode,
+                    &[*forces[0], *forces[1]],
+                    &[*vr(name)],
+                    &[1.0],
+                    &mut got,
+                )
+                .expect("a parameter as known");
+                let Access::Parameter { get, set, .. } = *vr(name) else {
+                    panic!("a parameter");
+                };
+                let h = 1e-3 * get(&m.params);
+                let at = |x: f64| {
+                    let mut p = m.params;
+                    set(&mut p, x);
+                    p.forces(&m.inputs).force
+                };
+                let (up, down) = (at(get(&m.params) + h), at(get(&m.params) - h));
+                for i in 0..2 {
+                    let fd = (up[i] - down[i]) / (2.0 * h);
+                    assert!(
+                        (got[i] - fd).abs() <= 1e-9 * fd.abs().max(1.0),
+                        "d actuator{}.F / d {name} (saturated {saturated}): {} vs {fd}",
+                        i + 1,
+                        got[i]
+                    );
+                }
+            }
         }
     }
 

@@ -330,13 +330,13 @@ impl<M: FmuModel> Instance<M> {
     fn resolve_causal(
         name: &str,
         vrs: &[u32],
-        causality: Causality,
+        causalities: &[Causality],
         why: &str,
         rows: &mut Vec<M::Access>,
     ) -> Result<(), Failure> {
         for &vr in vrs {
             match M::table().get(ScalarType::Real, vr) {
-                Some(v) if v.causality == causality => rows.push(v.access),
+                Some(v) if causalities.contains(&v.causality) => rows.push(v.access),
                 Some(v) => {
                     return Err(Failure(format!(
                         "{name}: {} (value reference {vr}) is {}{why}",
@@ -628,7 +628,7 @@ impl<M: FmuModel> Instance<M> {
         }
         let mut rows = std::mem::take(&mut self.derivative_rows);
         rows.clear();
-        Self::resolve_causal(name, vrs, Causality::Input, ", not an input", &mut rows)?;
+        Self::resolve_causal(name, vrs, &[Causality::Input], ", not an input", &mut rows)?;
         if let Some((i, x)) = values.iter().enumerate().find(|(_, x)| !x.is_finite()) {
             return Err(Failure(format!(
                 "{name}: the derivative of order {} of value reference {} is {x}; allowed is a finite number",
@@ -659,7 +659,13 @@ impl<M: FmuModel> Instance<M> {
             return Err(Failure(format!("{name} is not supported")));
         }
         let mut rows = Vec::with_capacity(vrs.len());
-        Self::resolve_causal(name, vrs, Causality::Output, ", not an output", &mut rows)?;
+        Self::resolve_causal(
+            name,
+            vrs,
+            &[Causality::Output],
+            ", not an output",
+            &mut rows,
+        )?;
         for (&vr, &order) in vrs.iter().zip(orders) {
             if !(1..=max as i32).contains(&order) {
                 return Err(Failure(format!(
@@ -686,13 +692,26 @@ impl<M: FmuModel> Instance<M> {
                 .directional_derivative(self.state, &[], &[], &[], &mut [])?;
             return Err(Failure(format!("{name} is not supported")));
         }
-        let why = "; the unknowns are outputs, the knowns inputs";
+        // In Initialization Mode the initial unknowns depend on parameters as well (their
+        // InitialUnknowns dependencies list them), so parameters are knowns there too.
+        let init = self.state == FmiState::InitializationMode;
+        let (knowns_may_be, why): (&[Causality], _) = if init {
+            (
+                &[Causality::Input, Causality::Parameter],
+                "; the unknowns are outputs, the knowns inputs or (in Initialization Mode) parameters",
+            )
+        } else {
+            (
+                &[Causality::Input],
+                "; the unknowns are outputs, the knowns inputs (parameters only in Initialization Mode)",
+            )
+        };
         let (mut u, mut k) = (
             Vec::with_capacity(unknowns.len()),
             Vec::with_capacity(knowns.len()),
         );
-        Self::resolve_causal(name, unknowns, Causality::Output, why, &mut u)?;
-        Self::resolve_causal(name, knowns, Causality::Input, why, &mut k)?;
+        Self::resolve_causal(name, unknowns, &[Causality::Output], why, &mut u)?;
+        Self::resolve_causal(name, knowns, knowns_may_be, why, &mut k)?;
         if let Some(x) = dv_known.iter().find(|x| !x.is_finite()) {
             return Err(Failure(format!(
                 "{name}: a seed dvKnown is {x}; allowed is a finite number"

@@ -224,7 +224,8 @@ pub trait FmuModel: Sized + Send + 'static {
     }
 
     /// fmi2GetDirectionalDerivative: dv_unknown = (d unknowns / d knowns) dv_known, unknowns
-    /// outputs, knowns inputs. Without providesDirectionalDerivative the glue calls it with
+    /// outputs, knowns inputs, and in Initialization Mode also parameters (Real; the model
+    /// refuses what it cannot differentiate). Without providesDirectionalDerivative the glue calls it with
     /// empty slices only for the message of its error (the default says why).
     fn directional_derivative(
         &mut self,
