@@ -72,19 +72,20 @@ fn representatives(eig: &[C64], accept_growing: bool) -> Result<Vec<(C64, usize)
     Ok(reps)
 }
 
-/// Columns v_k, w_k (complex, as vectors) into the [`Diagonal`] form, with the condition
+/// Columns v_k, w_k (complex, as vectors; `vectors(lambda, index in eig)`) into the [`Diagonal`]
+/// form, with the condition
 /// numbers; fails if a pair of vectors is not finite or dependent.
 fn collect(
     reps: &[(C64, usize)],
     n: usize,
-    mut vectors: impl FnMut(usize, C64, usize) -> Result<(Vec<C64>, Vec<C64>), ModelError>,
+    mut vectors: impl FnMut(C64, usize) -> Result<(Vec<C64>, Vec<C64>), ModelError>,
 ) -> Result<Diagonal, ModelError> {
     let m = reps.len();
     let (mut vs_re, mut vs_im) = (DMatrix::zeros(n, m), DMatrix::zeros(n, m));
     let (mut ws_re, mut ws_im) = (DMatrix::zeros(n, m), DMatrix::zeros(n, m));
     let mut worst_condition = (0.0, C64::new(0.0, 0.0));
     for (k, &(lam, index)) in reps.iter().enumerate() {
-        let (v, w) = vectors(k, lam, index)?;
+        let (v, w) = vectors(lam, index)?;
         // The eigenvalue's condition number: a nearly defective pair makes the modal sum
         // cancel and lose digits with it (ForcedResponse then checks the modal form).
         let nv = v.iter().map(|c| c.norm_sqr()).sum::<f64>().sqrt();
@@ -126,7 +127,7 @@ fn by_inverse_iteration(ab: &DMatrix<f64>, accept_growing: bool) -> Result<Diago
         .unwrap_or_else(|| ab.complex_eigenvalues().iter().copied().collect());
     let reps = representatives(&eig, accept_growing)?;
     let hess = Hessenberg::new(n, (0..n * n).map(|k| h[(k / n, k % n)]).collect());
-    let d = collect(&reps, n, |_, lam, _| {
+    let d = collect(&reps, n, |lam, _| {
         let (y, z) = hess
             .eigenvectors(lam, 2)
             .ok_or(ModelError::NoConvergence { w: lam })?;
@@ -163,7 +164,7 @@ fn by_faer(ab: &DMatrix<f64>, accept_growing: bool) -> Result<Diagonal, ModelErr
     let reps = representatives(&eig, accept_growing)?;
     let v = evd.U();
     let v_inv = v.partial_piv_lu().inverse();
-    collect(&reps, n, |_, _, index| {
+    collect(&reps, n, |_, index| {
         Ok((
             (0..n).map(|c| v[(c, index)]).collect(),
             (0..n).map(|c| v_inv[(index, c)]).collect(),
