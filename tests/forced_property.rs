@@ -230,3 +230,32 @@ fn softer_track_at_40_m_per_s_has_its_forced_response() {
         .expect("formed, within its bar");
     assert!(ratio < 1.0);
 }
+
+/// Every parameter alone at each end of its documented range (`Params::ranges`) has its forced
+/// response within the bar, except an undamped foundation (track.k = 0), which is refused by
+/// name. The stiffest foundation (track.s = 5e9 N/m^2) failed before: its coupled model has a
+/// mode of condition 1e7 (near -143 + 12i rad/s) on which inverse iteration's eigenvectors were
+/// wrong in every digit (the modal transfers to rail.z_probe off by 400-4000 times the bar at
+/// every order up to 64 pairs, so the FMU warned and disabled its inputs); faer's
+/// eigendecomposition is taken for such modes (forced/modal.rs) and meets the bar at 28 pairs.
+#[test]
+fn every_parameter_at_either_end_of_its_range_has_its_forced_response() {
+    for (k, name) in Params::names().iter().enumerate() {
+        let (lo, hi) = Params::ranges()[k];
+        for x in [lo, hi] {
+            let p = Params::default().with_value(k, x);
+            if *name == "track.k" && x == 0.0 {
+                let e = ForcedResponse::new(&p, 0.0, true).map(|_| ()).unwrap_err();
+                assert!(matches!(e, ModelError::UndampedFoundation { .. }), "{e}");
+                continue;
+            }
+            // (Growing modes accepted, as the FMU does: v = 1000 m/s is supercritical.)
+            let forced = ForcedResponse::new(&p, 0.0, true)
+                .unwrap_or_else(|e| panic!("{name} = {x:e}: refused: {e}"));
+            let w = worst_error(&p, 0.0, &forced.model, &log_grid(0.1, 500.0, 200))
+                .expect("exact model");
+            println!("{name} = {x:e}: {} pairs: {w}", forced.fit.fit.order() / 2);
+            assert!(w.ratio < 1.0, "{name} = {x:e}: {w}");
+        }
+    }
+}

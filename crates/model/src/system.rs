@@ -263,22 +263,28 @@ pub fn lu_det<const M: usize>(mut a: [[C64; M]; M]) -> C64 {
 
 /// Solves a x = b by LU with partial pivoting; a pivot below rounding level (an exactly
 /// singular matrix, as at a zero of det M) is replaced by one at rounding level, which is what
-/// inverse iteration needs and keeps the solution finite.
+/// inverse iteration needs and keeps the solution finite. Rounding level is that of the
+/// pivot's own column (its largest entry), so that scaling an unknown does not change the
+/// solution: against the whole matrix's largest entry, the contact force's column of the
+/// exact forced model (entries s_H / (s_H + k_H w), 3e-7 at contact.sH = 1 N/m and 500 Hz,
+/// next to m w^2 = 3e11) had its pivot replaced, and the contact force came out 3000 times
+/// too small.
 pub fn lu_solve<const M: usize>(mut a: [[C64; M]; M], mut b: [C64; M]) -> [C64; M] {
-    let scale = a
-        .iter()
-        .flat_map(|r| r.iter())
-        .map(|c| c.norm())
-        .fold(0.0, f64::max)
-        .max(f64::MIN_POSITIVE);
+    let column_scale: [f64; M] = std::array::from_fn(|c| {
+        a.iter()
+            .map(|r| r[c].norm())
+            .fold(0.0, f64::max)
+            .max(f64::MIN_POSITIVE)
+    });
     for col in 0..M {
         let piv = (col..M)
             .max_by(|&r, &s| a[r][col].norm_sqr().total_cmp(&a[s][col].norm_sqr()))
             .unwrap_or(col);
         a.swap(piv, col);
         b.swap(piv, col);
-        if a[col][col].norm() < f64::EPSILON * scale {
-            a[col][col] = C64::new(f64::EPSILON * scale, 0.0);
+        let floor = f64::EPSILON * column_scale[col];
+        if a[col][col].norm() < floor {
+            a[col][col] = C64::new(floor, 0.0);
         }
         let inv = 1.0 / a[col][col];
         for r in col + 1..M {
@@ -323,6 +329,32 @@ mod tests {
             let ax: C64 = (0..3).map(|k| a[r][k] * x[k]).sum();
             let b = [c(1.0, 0.0), c(0.0, 2.0), c(-1.0, 0.0)][r];
             assert!((ax - b).norm() < 1e-14);
+        }
+    }
+
+    /// Scaling an unknown by 1e-14 (its column by 1e14's inverse) scales that component of the
+    /// solution and nothing else: the pivot's floor is relative to its column. Against the
+    /// matrix's largest entry, the small column's pivot was replaced (the exact forced model's
+    /// contact force at contact.sH = 1 N/m came out 3000 times too small).
+    #[test]
+    fn lu_solve_does_not_depend_on_the_scale_of_an_unknown() {
+        let c = |r: f64, i: f64| C64::new(r, i);
+        let a = [
+            [c(3e11, 0.0), c(1.0, 1.0), c(2.0, 0.0)],
+            [c(0.0, 1.0), c(3.0, 0.0), c(1.0, 0.0)],
+            [c(1.0, 0.0), c(0.5, 0.0), c(1.0, -1.0)],
+        ];
+        let b = [c(1.0, 0.0), c(0.0, 2.0), c(-1.0, 0.0)];
+        let x = lu_solve(a, b);
+        let t = 1e-14;
+        let mut scaled = a;
+        for row in scaled.iter_mut() {
+            row[2] *= t;
+        }
+        let y = lu_solve(scaled, b);
+        for k in 0..3 {
+            let want = if k == 2 { x[k] / t } else { x[k] };
+            assert!((y[k] - want).norm() <= 1e-12 * want.norm(), "{k}: {} vs {want}", y[k]);
         }
     }
 

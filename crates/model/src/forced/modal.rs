@@ -40,9 +40,16 @@ pub(super) fn diagonalise(ab: &DMatrix<f64>, accept_growing: bool) -> Result<Dia
         Err(ModelError::FitFailed { .. } | ModelError::NoConvergence { .. }) => {
             by_faer(ab, accept_growing)
         }
+        // Inverse iteration's vectors of an ill-conditioned mode can be wrong in every digit
+        // (track.s = 5e9: condition 1e7, the modal transfers off by 1e6 times the bar while
+        // faer's meet it): faer's then, unless it fails.
+        Ok(d) if d.worst_condition.0 > ILL_CONDITIONED => by_faer(ab, accept_growing).or(Ok(d)),
         other => other,
     }
 }
+
+/// The eigenvalue condition number above which inverse iteration's vectors are not trusted.
+const ILL_CONDITIONED: f64 = 1e6;
 
 /// The representatives of the eigenvalues `eig` (real ones, and of each pair the one with
 /// positive imaginary part) with their index in `eig`, in the canonical order (by frequency,
