@@ -6,8 +6,7 @@
 //! formed once per step, when first read.
 
 use crate::fmu::{
-    DocsInfo, FmiState, FmuError, FmuModel, LogSink, ModelInfo, StateError, StateReader,
-    StateWriter, Status, Table, Value, LOG_WARNING,
+    DocsInfo, FmiState, FmuError, FmuModel, LogSink, ModelInfo, Status, Table, Value, LOG_WARNING,
 };
 use crate::model::forced::continuum::FitSettings;
 use crate::model::forced::realization::{OUTPUTS, PROBE};
@@ -185,7 +184,7 @@ fn solve(setup: &Setup) -> Result<Solved, ModelError> {
 }
 
 /// TrackVehicle's part of an FMU state.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Saved {
     /// The paper's modal state, once the model runs.
     pub modal: Option<RawModalState>,
@@ -374,7 +373,7 @@ impl FmuModel for TrackVehicle {
         provides_directional_derivative: true,
         state_magic: b"TVFMUSTA",
         // 3: the forced modes in a canonical order (2 had the eigenvalue solver's).
-        state_version: 3,
+        state_version: 4,
         docs: DocsInfo {
             table_source: "src/variables.rs",
             page: "docs/variables.md",
@@ -653,49 +652,13 @@ impl FmuModel for TrackVehicle {
         }
     }
 
-    /// modal flag u8 [time hi, time lo f64 | mode count u8 | per mode: re hi, re lo, im hi,
-    /// im lo f64] | inputs 6 f64 | rates 6 f64 | forced mode count u16 | per mode re, im f64.
-    fn write_saved(saved: &Saved, w: &mut StateWriter) {
-        match &saved.modal {
-            None => w.u8(0),
-            Some(m) => {
-                w.u8(1);
-                w.f64(m.time[0]);
-                w.f64(m.time[1]);
-                w.u8(m.q.len() as u8);
-                for q in &m.q {
-                    for x in q {
-                        w.f64(*x);
-                    }
-                }
-            }
-        }
-        for x in saved.inputs.iter().chain(&saved.rates) {
-            w.f64(*x);
-        }
-        w.u16(saved.forced.len() as u16);
-        for z in &saved.forced {
-            w.f64(z[0]);
-            w.f64(z[1]);
-        }
-    }
-
-    fn read_saved(state: FmiState, r: &mut StateReader) -> Result<Saved, StateError> {
-        let modal = match r.u8()? {
-            0 => None,
-            1 => {
-                let time = [r.f64()?, r.f64()?];
-                let n = r.u8()? as usize;
-                let mut q = Vec::with_capacity(n);
-                for _ in 0..n {
-                    q.push([r.f64()?, r.f64()?, r.f64()?, r.f64()?]);
-                }
-                Some(RawModalState { time, q })
-            }
-            _ => return Err(StateError::Invalid("invalid modal-state flag".into())),
-        };
+    /// The modal state present exactly when the model runs, every value finite, the inputs and
+    /// their rates within their ranges (as fmi2SetReal and fmi2SetRealInputDerivatives hold
+    /// them). Whether the modal state fits the model is checked when it is restored.
+    fn check_saved(state: FmiState, saved: &Saved) -> Result<(), String> {
+        let modal = saved.modal.as_ref();
         if state.is_running() != modal.is_some() && state != FmiState::Error {
-            return Err(StateError::Invalid(format!(
+            return Err(format!(
                 "the FMI state {} does not fit the {} modal state",
                 state.name(),
                 if modal.is_some() {
@@ -703,41 +666,24 @@ impl FmuModel for TrackVehicle {
                 } else {
                     "missing"
                 }
-            )));
+            ));
         }
-        let mut inputs = [0.0; INPUTS];
-        let mut rates = [0.0; INPUTS];
-        for x in inputs.iter_mut().chain(rates.iter_mut()) {
-            *x = r.f64()?;
-            if !x.is_finite() {
-                return Err(StateError::Invalid(
-                    "an input or input rate is not finite".into(),
-                ));
-            }
+        let finite = |x: &f64| x.is_finite();
+        if !modal.is_none_or(|m| m.time.iter().chain(m.q.iter().flatten()).all(finite)) {
+            return Err("a modal amplitude or the modal time is not finite".into());
         }
-        // The inputs' ranges, as fmi2SetReal and fmi2SetRealInputDerivatives hold them.
+        if !saved.inputs.iter().chain(&saved.rates).all(finite) {
+            return Err("an input or input rate is not finite".into());
+        }
         for i in crate::model::forced::Input::ALL {
-            i.check(inputs[i.index()], false)
-                .and_then(|_| i.check(rates[i.index()], true))
-                .map_err(|what| StateError::Invalid(format!("out of range: {what}")))?;
+            i.check(saved.inputs[i.index()], false)
+                .and_then(|_| i.check(saved.rates[i.index()], true))
+                .map_err(|what| format!("out of range: {what}"))?;
         }
-        let n = r.u16()? as usize;
-        let mut forced = Vec::with_capacity(n.min(4096));
-        for _ in 0..n {
-            let z = [r.f64()?, r.f64()?];
-            if !(z[0].is_finite() && z[1].is_finite()) {
-                return Err(StateError::Invalid(
-                    "a forced-response amplitude is not finite".into(),
-                ));
-            }
-            forced.push(z);
+        if !saved.forced.iter().flatten().all(finite) {
+            return Err("a forced-response amplitude is not finite".into());
         }
-        Ok(Saved {
-            modal,
-            inputs,
-            rates,
-            forced,
-        })
+        Ok(())
     }
 
     /// Takes over the modal state, the inputs and the forced amplitudes; re-solves the model

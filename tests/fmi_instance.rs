@@ -73,15 +73,24 @@ fn track_vehicle_snapshot() -> Snapshot<TrackVehicle> {
 fn a_track_vehicle_state_round_trips_exactly_in_its_format() {
     let s = track_vehicle_snapshot();
     let bytes = s.serialize();
-    // magic, version 3, the token, StepComplete, then every parameter (v is the 21st).
+    // magic, version 4, then postcard: the token (its length, then its bytes), StepComplete,
+    // the parameters (their count, then each as variant 0 = Real and its f64; v is the 21st),
+    // ..., and a CRC-32 of everything before it (zlib's).
     assert_eq!(&bytes[..8], b"TVFMUSTA");
-    assert_eq!(&bytes[8..12], &3u32.to_le_bytes());
+    assert_eq!(&bytes[8..12], &4u32.to_le_bytes());
     let token = TrackVehicle::token().as_bytes();
-    let at = 14 + token.len();
-    assert_eq!(&bytes[14..at], token);
+    assert_eq!(bytes[12] as usize, token.len());
+    let at = 13 + token.len();
+    assert_eq!(&bytes[13..at], token);
     assert_eq!(bytes[at], FmiState::StepComplete as u8);
-    let v = at + 1 + 8 * 20;
-    assert_eq!(&bytes[v..v + 8], &42.0f64.to_le_bytes());
+    let v = at + 2 + 9 * 20;
+    assert_eq!(bytes[v], 0);
+    assert_eq!(&bytes[v + 1..v + 9], &42.0f64.to_le_bytes());
+    let n = bytes.len();
+    assert_eq!(
+        u32::from_le_bytes(bytes[n - 4..].try_into().unwrap()),
+        crc32fast::hash(&bytes[..n - 4])
+    );
     let back = Snapshot::<TrackVehicle>::deserialize(&bytes).unwrap();
     assert_eq!(back.parameters, s.parameters);
     assert_eq!(back.saved, s.saved);
@@ -101,15 +110,30 @@ fn a_track_vehicle_state_round_trips_exactly_in_its_format() {
     );
 }
 
+/// The bytes with their CRC-32 made right again (a forged but well-formed state).
+fn with_checksum(mut body: Vec<u8>) -> Vec<u8> {
+    let sum = crc32fast::hash(&body);
+    body.extend_from_slice(&sum.to_le_bytes());
+    body
+}
+
 #[test]
 fn bad_track_vehicle_state_bytes_are_refused_with_a_reason() {
-    let bytes = track_vehicle_snapshot().serialize();
+    let good = track_vehicle_snapshot();
+    let bytes = good.serialize();
     let flip = |i: usize, bit: u8| {
         let mut b = bytes.clone();
         b[i] ^= bit;
         b
     };
     let n = bytes.len();
+    let body = &bytes[..n - 4];
+    // Forged: well-formed and checksummed, but no instance has them.
+    let forged = |change: &dyn Fn(&mut Snapshot<TrackVehicle>)| {
+        let mut s = good.clone();
+        change(&mut s);
+        s.serialize()
+    };
     let cases: Vec<(Vec<u8>, &str)> = vec![
         (bytes[..n - 1].to_vec(), "checksum"),
         (bytes[..10].to_vec(), "too few"),
@@ -117,9 +141,36 @@ fn bad_track_vehicle_state_bytes_are_refused_with_a_reason() {
             b"XXXXXXXX".iter().chain(&bytes[8..]).copied().collect(),
             "not a TrackVehicle",
         ),
-        (flip(8, 9 ^ 3), "format version 9"),
-        (flip(8 + 4 + 2 + 3, 1), "another model"),
+        (flip(8, 9 ^ 4), "format version 9"),
+        (flip(13 + 3, 1), "another model"),
         (flip(n - 20, 0x40), "corrupted"),
+        (with_checksum([body, &[0]].concat()), "trailing bytes"),
+        (with_checksum(body[..n - 12].to_vec()), "malformed"),
+        (
+            forged(&|s| s.parameters[0] = Value::Real(f64::NAN)),
+            "parameter track.rho is not finite",
+        ),
+        (
+            forged(&|s| s.parameters[0] = Value::Integer(3)),
+            "track.rho has the wrong type",
+        ),
+        (forged(&|s| s.parameters.truncate(5)), "5 parameters"),
+        (forged(&|s| s.inputs.push(Value::Real(0.0))), "7 inputs"),
+        (forged(&|s| s.start_time = f64::INFINITY), "not finite"),
+        (
+            forged(&|s| s.saved.modal = None),
+            "does not fit the missing",
+        ),
+        (
+            forged(&|s| s.saved.forced[1][0] = f64::NAN),
+            "forced-response amplitude",
+        ),
+        (
+            forged(&|s| {
+                s.saved.modal.as_mut().unwrap().q[0][2] = f64::NEG_INFINITY;
+            }),
+            "modal amplitude",
+        ),
     ];
     for (bad, why) in cases {
         let e = Snapshot::<TrackVehicle>::deserialize(&bad).err().unwrap();

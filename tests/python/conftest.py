@@ -27,6 +27,7 @@ import subprocess
 import sys
 import textwrap
 import threading
+import zlib
 from ctypes import byref
 from pathlib import Path
 
@@ -346,25 +347,20 @@ class Slave:
 # --------------------------------------------------------------------------------------------
 
 
-def fnv1a64(data: bytes) -> int:
-    h = 0xCBF29CE484222325
-    for b in data:
-        h ^= b
-        h = (h * 0x100000001B3) & 0xFFFFFFFFFFFFFFFF
-    return h
+CHECKSUM = 4   # the trailing CRC-32 (IEEE, zlib's), little-endian
 
 
 def with_checksum(body: bytes) -> bytes:
-    """A state body with the trailing FNV-1a 64 checksum recomputed (a forged but well-formed
-    state)."""
-    return body + fnv1a64(body).to_bytes(8, "little")
+    """A state body with the trailing CRC-32 recomputed (a forged but well-formed state)."""
+    return body + zlib.crc32(body).to_bytes(CHECKSUM, "little")
 
 
 def token_span(blob: bytes) -> tuple[int, int]:
-    """Where the instantiation token lies in a serialised state: after the magic (8 bytes), the
-    format version (u32) and the token length (u16)."""
-    n = int.from_bytes(blob[12:14], "little")
-    return 14, 14 + n
+    """Where the instantiation token lies in a serialised state: after the magic (8 bytes) and
+    the format version (u32), postcard's string, its length a varint (one byte below 128)."""
+    n = blob[12]
+    assert n < 128, "a token of one length byte"
+    return 13, 13 + n
 
 
 # --------------------------------------------------------------------------------------------

@@ -510,7 +510,7 @@ RESULT["known"] = t.call("fmi2SetDebugLogging", 1, 4, (c_char_p * 4)(b"logStatus
 
 # The reasons crates/fmi2/src/c_api/snapshot.rs gives for bytes it refuses.
 REFUSALS = ("checksum", "another model", "not a TrackVehicle FMU state", "format version",
-            "truncated", "too few", "trailing bytes")
+            "truncated", "too few", "trailing bytes", "malformed")
 
 STATE_SETUP = """
 good = fresh()
@@ -565,7 +565,7 @@ def test_truncated_or_extended_serialized_states_are_refused(isolated):
     result = run(isolated, STATE_SETUP + """
 outcomes = {f"first {n} bytes": refused(blob[:n]) for n in range(len(blob))}
 outcomes["one byte more"] = refused(blob + b"\\x00")
-outcomes["one byte more, checksum fixed"] = refused(with_checksum(blob[:-8] + b"\\x00"))
+outcomes["one byte more, checksum fixed"] = refused(with_checksum(blob[:-CHECKSUM] + b"\\x00"))
 outcomes["twice"] = refused(blob + blob)
 RESULT["outcomes"] = outcomes
 RESULT["recovers"] = recovers()
@@ -578,20 +578,20 @@ RESULT["recovers"] = recovers()
 def test_a_serialized_state_of_another_model_or_format_is_refused(isolated):
     result = run(isolated, STATE_SETUP + """
 a, b = token_span(blob)
-body = bytearray(blob[:-8])
+body = bytearray(blob[:-CHECKSUM])
 other = bytearray(body)
 other[a + 1] = ord("f") if other[a + 1] != ord("f") else ord("e")     # another GUID
-longer = bytes(body[:12]) + (b - a + 1).to_bytes(2, "little") + bytes(body[a:b]) + b"0" + bytes(body[b:])
+longer = bytes(body[:12]) + bytes([b - a + 1]) + bytes(body[a:b]) + b"0" + bytes(body[b:])
 version = bytearray(body)
-version[8:12] = (2).to_bytes(4, "little")    # the format with the solver's mode order
+version[8:12] = (3).to_bytes(4, "little")    # the hand-written format before serde
 newer = bytearray(body)
-newer[8:12] = (4).to_bytes(4, "little")
+newer[8:12] = (5).to_bytes(4, "little")
 RESULT["outcomes"] = {
-    "token changed": refused(bytes(other) + blob[-8:]),
+    "token changed": refused(bytes(other) + blob[-CHECKSUM:]),
     "token changed, checksum fixed": refused(with_checksum(bytes(other))),
     "token longer, checksum fixed": refused(with_checksum(longer)),
-    "version 2, checksum fixed": refused(with_checksum(bytes(version))),
-    "version 4, checksum fixed": refused(with_checksum(bytes(newer))),
+    "version 3, checksum fixed": refused(with_checksum(bytes(version))),
+    "version 5, checksum fixed": refused(with_checksum(bytes(newer))),
     "not a state": refused(b"TVFMUSTA" + bytes(300)),
     "zip file": refused(open(FMU_DIR + "/modelDescription.xml", "rb").read()),
 }
@@ -601,35 +601,41 @@ RESULT["recovers"] = recovers()
     assert_refused(out)
     for key in ["token changed", "token changed, checksum fixed", "token longer, checksum fixed"]:
         assert "another model" in out[key][1][0], out[key]
-    assert "format version 2" in out["version 2, checksum fixed"][1][0]
-    assert "format version 4" in out["version 4, checksum fixed"][1][0]
+    assert "format version 3" in out["version 3, checksum fixed"][1][0]
+    assert "format version 5" in out["version 5, checksum fixed"][1][0]
     assert "not a TrackVehicle FMU state" in out["zip file"][1][0]
     assert result["recovers"]
 
 
 def test_a_forged_state_with_a_valid_checksum_is_checked_for_consistency(isolated):
     """A well-formed state (right token, version and checksum) that cannot belong to any
-    instance: it claims StepComplete but carries no modal state, and a parameter is NaN (which
-    fmi2SetReal refuses). fmi2DeSerializeFMUstate or fmi2SetFMUstate must refuse it."""
+    instance: a parameter is NaN (which fmi2SetReal refuses), or the FMI state byte is not one
+    of FMI's. fmi2DeSerializeFMUstate or fmi2SetFMUstate must refuse it. (Forgeries that need
+    the whole layout, a StepComplete state without its modal state, out-of-range inputs, are
+    made in Rust: tests/fmi_instance.rs.)"""
     result = run(isolated, STATE_SETUP + """
 a, b = token_span(blob)
 assert blob[b] == 2                       # StepComplete
-n_params = sum(v.causality == "parameter" for v in MD.modelVariables)
-modal_flag = b + 1 + 8 * n_params + 8 + 1 + 8
-forged = bytearray(blob[:modal_flag]) + b"\\x00"
-forged[b + 1:b + 9] = struct.pack("<d", float("nan"))      # track.rho
-forged = with_checksum(bytes(forged))
-s = fresh(init=False)
-status = status_of(s.fmu.deSerializeFMUstate, forged)
-RESULT["deserialize"] = status
-if status == OK:
-    RESULT["set"] = s.call("fmi2SetFMUstate", s.fmu.deSerializeFMUstate(forged))
-    values = (c_double * 1)()
-    RESULT["get track.rho"] = [s.call("fmi2GetReal", (c_uint * 1)(0), 1, values), repr(values[0])]
-    RESULT["step"] = s.step(1e-3)
-RESULT["log"] = [m for _, _, m in s.log]
+assert blob[b + 2] == 0                   # track.rho: Value::Real, then its f64
+assert struct.unpack("<d", blob[b + 3:b + 11])[0] == 7850.0
+forged = bytearray(blob[:-CHECKSUM])
+forged[b + 3:b + 11] = struct.pack("<d", float("nan"))
+state = bytearray(blob[:-CHECKSUM])
+state[b] = 9
+RESULT["outcomes"] = {}
+for name, data in (("NaN parameter", forged), ("FMI state 9", state)):
+    s = fresh(init=False)
+    status = status_of(s.fmu.deSerializeFMUstate, with_checksum(bytes(data)))
+    outcome = {"deserialize": status}
+    if status == OK:
+        outcome["set"] = s.call("fmi2SetFMUstate", s.fmu.deSerializeFMUstate(with_checksum(bytes(data))))
+    outcome["log"] = [m for _, _, m in s.log]
+    RESULT["outcomes"][name] = outcome
 """)
-    assert result["deserialize"] == ERROR or result.get("set") == ERROR, result
+    for name, outcome in result["outcomes"].items():
+        assert outcome["deserialize"] == ERROR or outcome.get("set") == ERROR, (name, outcome)
+    assert any("track.rho is not finite" in m for m in result["outcomes"]["NaN parameter"]["log"])
+    assert any("invalid FMI state 9" in m for m in result["outcomes"]["FMI state 9"]["log"])
 
 
 def test_a_freed_fmu_state_is_refused(isolated):

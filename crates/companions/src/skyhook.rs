@@ -28,8 +28,7 @@
 
 use trackvehicle_fmi2::fmu::{
     Causality, Clock, Dependencies, DependencyKind, DocsInfo, FmiState, FmuError, FmuModel, Group,
-    LogSink, ModelInfo, ScalarType, StateError, StateReader, StateWriter, Status, Table, Unit,
-    Value, Variability, Variable,
+    LogSink, ModelInfo, ScalarType, Status, Table, Unit, Value, Variability, Variable,
 };
 
 /// The controller's parameters.
@@ -401,7 +400,7 @@ impl FmuModel for SkyhookController {
         max_output_derivative_order: 0,
         provides_directional_derivative: true,
         state_magic: b"SCFMUSTA",
-        state_version: 1,
+        state_version: 2,
         docs: DocsInfo {
             table_source: "crates/companions/src/skyhook.rs",
             page: "docs/variables-SkyhookController.md",
@@ -500,13 +499,9 @@ impl FmuModel for SkyhookController {
         self.clock
     }
 
-    /// The clock: time hi, lo f64.
-    fn write_saved(saved: &Clock, w: &mut StateWriter) {
-        saved.write(w);
-    }
-
-    fn read_saved(_state: FmiState, r: &mut StateReader) -> Result<Clock, StateError> {
-        Clock::read(r)
+    /// The clock a sum of steps.
+    fn check_saved(_state: FmiState, saved: &Clock) -> Result<(), String> {
+        saved.check()
     }
 
     fn restore(&mut self, _state: FmiState, saved: &Clock) -> Result<(), FmuError> {

@@ -421,7 +421,7 @@ impl RailRow {
 }
 
 /// The exact content of a [`ModalState`] (see [`ModalState::to_raw`]).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct RawModalState {
     pub time: [f64; 2],
     pub q: Vec<[f64; 4]>,

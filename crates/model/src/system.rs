@@ -354,7 +354,11 @@ mod tests {
         let y = lu_solve(scaled, b);
         for k in 0..3 {
             let want = if k == 2 { x[k] / t } else { x[k] };
-            assert!((y[k] - want).norm() <= 1e-12 * want.norm(), "{k}: {} vs {want}", y[k]);
+            assert!(
+                (y[k] - want).norm() <= 1e-12 * want.norm(),
+                "{k}: {} vs {want}",
+                y[k]
+            );
         }
     }
 

@@ -2,18 +2,16 @@
 //! derivatives the master set, from which the rate of the irregularity under the wheel follows
 //! (module docs of `irregularity`, "Rates").
 
-use trackvehicle_fmi2::fmu::{StateError, StateReader, StateWriter};
-
 /// One input: the track position of a contact point, its history and its derivatives (module
 /// docs, "Rates"). Times are the model's time since the start.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Contact {
     /// The position now [m]: as set, or extrapolated over the last step.
     pub(super) x: f64,
     /// When `x` was set or extrapolated to.
     pub(super) at: f64,
     /// The latest earlier value (time, x).
-    before: Option<(f64, f64)>,
+    pub(super) before: Option<(f64, f64)>,
     /// x', x'' as set by fmi2SetRealInputDerivatives at `derivatives_at`.
     derivatives: [f64; 2],
     derivatives_at: Option<f64>,
@@ -78,50 +76,27 @@ impl Contact {
         }
     }
 
-    /// x, its time, the earlier value (flag u8, time, x), the input derivatives (x', x'';
-    /// flag u8, time), the carried rates (flag u8, x', x''), f64 each.
-    pub fn write(&self, w: &mut StateWriter) {
-        w.f64(self.x);
-        w.f64(self.at);
-        w.bool(self.before.is_some());
+    /// Refuses what no instance can have (for a deserialised FMU state): a value that is not
+    /// finite, an earlier position that is not earlier.
+    pub fn check(&self) -> Result<(), String> {
         let (t, x) = self.before.unwrap_or((0.0, 0.0));
-        w.f64(t);
-        w.f64(x);
-        w.f64(self.derivatives[0]);
-        w.f64(self.derivatives[1]);
-        w.bool(self.derivatives_at.is_some());
-        w.f64(self.derivatives_at.unwrap_or(0.0));
-        w.bool(self.carried.is_some());
-        let c = self.carried.unwrap_or([0.0; 2]);
-        w.f64(c[0]);
-        w.f64(c[1]);
-    }
-
-    pub fn read(r: &mut StateReader) -> Result<Contact, StateError> {
-        let x = r.finite("a contact position")?;
-        let at = r.finite("a contact time")?;
-        let has_before = r.bool("earlier-position")?;
-        let before = (r.finite("a contact time")?, r.finite("a contact position")?);
-        let derivatives = [
-            r.finite("an input derivative")?,
-            r.finite("an input derivative")?,
-        ];
-        let has_derivatives = r.bool("input-derivative")?;
-        let derivatives_at = r.finite("a contact time")?;
-        let has_carried = r.bool("carried-rate")?;
-        let carried = [r.finite("a contact rate")?, r.finite("a contact rate")?];
-        if has_before && before.0 >= at {
-            return Err(StateError::Invalid(
-                "the earlier contact position is not earlier".into(),
-            ));
-        }
-        Ok(Contact {
+        let values = [
+            self.x,
+            self.at,
+            t,
             x,
-            at,
-            before: has_before.then_some(before),
-            derivatives,
-            derivatives_at: has_derivatives.then_some(derivatives_at),
-            carried: has_carried.then_some(carried),
-        })
+            self.derivatives[0],
+            self.derivatives[1],
+        ]
+        .into_iter()
+        .chain(self.derivatives_at)
+        .chain(self.carried.into_iter().flatten());
+        if values.into_iter().any(|v| !v.is_finite()) {
+            return Err("a contact position, time or rate is not finite in the state".into());
+        }
+        if self.before.is_some_and(|(t, _)| t >= self.at) {
+            return Err("the earlier contact position is not earlier".into());
+        }
+        Ok(())
     }
 }

@@ -31,8 +31,7 @@ use spectra::Spectrum;
 use variables::{Access, ROWS, UNITS};
 
 use trackvehicle_fmi2::fmu::{
-    Clock, DocsInfo, FmiState, FmuError, FmuModel, LogSink, ModelInfo, StateError, StateReader,
-    StateWriter, Status, Table, Value,
+    Clock, DocsInfo, FmiState, FmuError, FmuModel, LogSink, ModelInfo, Status, Table, Value,
 };
 
 /// The parameters of the profile.
@@ -288,7 +287,7 @@ impl FmuModel for TrackIrregularity {
         max_output_derivative_order: 2,
         provides_directional_derivative: false,
         state_magic: b"TIFMUSTA",
-        state_version: 1,
+        state_version: 2,
         docs: DocsInfo {
             table_source: "crates/companions/src/irregularity/variables.rs",
             page: "docs/variables-TrackIrregularity.md",
@@ -412,29 +411,17 @@ impl FmuModel for TrackIrregularity {
         (self.clock, self.contacts)
     }
 
-    /// The clock (time hi, lo f64), then per contact point: x, its time, the earlier value
-    /// (flag u8, time, x), the input derivatives (x', x''; flag u8, time), the carried rates
-    /// (flag u8, x', x''), f64 each.
-    fn write_saved(saved: &(Clock, [Contact; 2]), w: &mut StateWriter) {
-        saved.0.write(w);
-        for c in &saved.1 {
-            c.write(w);
+    /// The clock a sum of steps, each contact point consistent and dated at or before it.
+    fn check_saved(_state: FmiState, saved: &(Clock, [Contact; 2])) -> Result<(), String> {
+        let (clock, contacts) = saved;
+        clock.check()?;
+        for c in contacts {
+            c.check()?;
         }
-    }
-
-    fn read_saved(
-        _state: FmiState,
-        r: &mut StateReader,
-    ) -> Result<(Clock, [Contact; 2]), StateError> {
-        let clock = Clock::read(r)?;
-        let contacts = [Contact::read(r)?, Contact::read(r)?];
-        let now = clock.elapsed();
-        if contacts.iter().any(|c| c.at > now) {
-            return Err(StateError::Invalid(
-                "a contact position is dated after the state's time".into(),
-            ));
+        if contacts.iter().any(|c| c.at > clock.elapsed()) {
+            return Err("a contact position is dated after the state's time".into());
         }
-        Ok((clock, contacts))
+        Ok(())
     }
 
     fn restore(&mut self, state: FmiState, saved: &(Clock, [Contact; 2])) -> Result<(), FmuError> {

@@ -209,14 +209,9 @@ fn a_saved_state_round_trips_through_its_bytes_and_continues_identically() {
         a.do_step(1e-3, &Quiet).unwrap();
     }
     let saved = a.save(FmiState::StepComplete);
-    let mut w = StateWriter::new();
-    TrackIrregularity::write_saved(&saved, &mut w);
-    let bytes = w.into_bytes();
-    let back = TrackIrregularity::read_saved(
-        FmiState::StepComplete,
-        &mut StateReader::new(&bytes, 0, bytes.len()),
-    )
-    .unwrap();
+    let bytes = postcard::to_allocvec(&saved).unwrap();
+    let back: (Clock, [Contact; 2]) = postcard::from_bytes(&bytes).unwrap();
+    TrackIrregularity::check_saved(FmiState::StepComplete, &back).unwrap();
     assert_eq!(back, saved);
     let (mut b, _) = sinusoid();
     b.restore(FmiState::StepComplete, &back).unwrap();
@@ -232,11 +227,17 @@ fn a_saved_state_round_trips_through_its_bytes_and_continues_identically() {
     }
     assert_eq!(a.elapsed().to_bits(), b.elapsed().to_bits());
     // Truncated bytes are refused.
-    let short = TrackIrregularity::read_saved(
-        FmiState::StepComplete,
-        &mut StateReader::new(&bytes, 0, bytes.len() - 1),
-    );
-    assert_eq!(short, Err(StateError::Truncated));
+    let short = postcard::from_bytes::<(Clock, [Contact; 2])>(&bytes[..bytes.len() - 1]);
+    assert!(short.is_err());
+    // So is an earlier position that is not earlier, or one dated after the state's time.
+    let mut bad = saved;
+    bad.1[0].before = Some((bad.1[0].at, 0.0));
+    let e = TrackIrregularity::check_saved(FmiState::StepComplete, &bad).unwrap_err();
+    assert!(e.contains("not earlier"), "{e}");
+    let mut late = saved;
+    late.1[1].at = late.0.elapsed() + 1.0;
+    let e = TrackIrregularity::check_saved(FmiState::StepComplete, &late).unwrap_err();
+    assert!(e.contains("dated after"), "{e}");
 }
 
 /// Finite but absurd values are refused by name with their range (before: depth = 1e300 over

@@ -6,22 +6,26 @@
 //! when needed, which is deterministic, so a state serialised in one process continues
 //! bit-identically in another).
 //!
-//! **Serialised format** (little-endian); the magic and the version are the model's:
+//! **Serialised format**: a fixed header, then the snapshot through serde in postcard's format
+//! (a stable, documented wire format: <https://postcard.jamesmunns.com/wire-format>), then a
+//! checksum; the magic and the version are the model's:
 //!
 //! ```text
-//! magic (8) | format version u32 | token length u16 | instantiation token
-//! | FMI state u8 | every parameter in table order (Real f64, Integer i32, Boolean u8)
-//! | start time f64 | stop-time flag u8, stop time f64
-//! | every input in table order (as the parameters)
-//! | the model's part (FmuModel::write_saved)
-//! | FNV-1a 64 checksum of everything before it, u64
+//! magic (8 bytes) | format version u32 LE
+//! | postcard: instantiation token (string), FMI state (u8), every parameter in table order
+//!   (Value), start time f64, stop time Option<f64>, every input in table order (Value),
+//!   the model's part (FmuModel::Saved)
+//! | CRC-32 (IEEE, zlib's) of everything before it, u32 LE
 //! ```
 //!
 //! Bytes from another model (magic, token), an older or newer format (version), a truncated or
-//! corrupted blob (length, checksum, values) are refused with a message.
+//! corrupted blob (length, checksum), and a well-formed blob no instance can have (the
+//! parameters and inputs not those of the table, values out of range, FmuModel::check_saved)
+//! are refused with a message.
 
-use crate::fmu::bytes::fnv1a64;
-use crate::fmu::{Causality, FmiState, FmuModel, StateReader, StateWriter, Value};
+use serde::{Deserialize, Serialize};
+
+use crate::fmu::{Causality, FmiState, FmuModel, ScalarType, Value};
 
 /// Everything that determines an instance's future.
 pub struct Snapshot<M: FmuModel> {
@@ -48,72 +52,86 @@ impl<M: FmuModel> Clone for Snapshot<M> {
     }
 }
 
-fn write_value(w: &mut StateWriter, v: Value) {
-    match v {
-        Value::Real(x) => w.f64(x),
-        Value::Integer(n) => w.i32(n),
-        Value::Boolean(b) => w.bool(b),
-    }
+/// The serialised body: the snapshot, token first (checked before the checksum, so that
+/// another model's state says so).
+#[derive(Serialize, Deserialize)]
+#[serde(bound(
+    serialize = "S: Serialize",
+    deserialize = "S: serde::de::DeserializeOwned"
+))]
+struct Body<S> {
+    token: String,
+    /// The FMI state's byte ([`FmiState::from_byte`]).
+    state: u8,
+    parameters: Vec<Value>,
+    start_time: f64,
+    stop_time: Option<f64>,
+    inputs: Vec<Value>,
+    saved: S,
 }
 
-/// The values of the rows of `causality`, as written by [`write_value`]; Reals must be finite
-/// (what fmi2SetReal refuses cannot be in a state either).
-fn read_values<M: FmuModel>(
-    r: &mut StateReader,
-    causality: Causality,
-) -> Result<Vec<Value>, String> {
-    let mut values = Vec::new();
-    for v in M::table()
+/// Magic (8) and format version (4).
+const HEADER: usize = 12;
+/// The trailing CRC-32.
+const CHECKSUM: usize = 4;
+
+/// Whether `values` are those of the rows of `causality`: as many, of their types, Reals
+/// finite (what fmi2SetReal refuses cannot be in a state either).
+fn check_values<M: FmuModel>(values: &[Value], causality: Causality) -> Result<(), String> {
+    let what = match causality {
+        Causality::Input => "input",
+        _ => "parameter",
+    };
+    let rows: Vec<_> = M::table()
         .rows()
         .iter()
         .filter(|v| v.causality == causality)
-    {
-        values.push(match v.ty {
-            crate::fmu::ScalarType::Real => {
-                let x = r.f64().map_err(|e| e.to_string())?;
-                if !x.is_finite() {
-                    return Err(format!(
-                        "{} {} is not finite in the state",
-                        match causality {
-                            Causality::Input => "input",
-                            _ => "parameter",
-                        },
-                        v.name
-                    ));
-                }
-                Value::Real(x)
-            }
-            crate::fmu::ScalarType::Integer => Value::Integer(r.i32().map_err(|e| e.to_string())?),
-            crate::fmu::ScalarType::Boolean => {
-                Value::Boolean(r.bool(v.name).map_err(|e| e.to_string())?)
-            }
-        });
+        .collect();
+    if rows.len() != values.len() {
+        return Err(format!(
+            "the state has {} {what}s, the model {}",
+            values.len(),
+            rows.len()
+        ));
     }
-    Ok(values)
+    for (row, value) in rows.iter().zip(values) {
+        match (row.ty, value) {
+            (ScalarType::Real, Value::Real(x)) if !x.is_finite() => {
+                return Err(format!("{what} {} is not finite in the state", row.name));
+            }
+            (ScalarType::Real, Value::Real(_))
+            | (ScalarType::Integer, Value::Integer(_))
+            | (ScalarType::Boolean, Value::Boolean(_)) => {}
+            _ => {
+                return Err(format!(
+                    "{what} {} has the wrong type in the state",
+                    row.name
+                ))
+            }
+        }
+    }
+    Ok(())
 }
 
 impl<M: FmuModel> Snapshot<M> {
     pub fn serialize(&self) -> Vec<u8> {
-        let token = M::token().as_bytes();
-        let mut w = StateWriter::new();
-        w.bytes(M::INFO.state_magic);
-        w.u32(M::INFO.state_version);
-        w.u16(token.len() as u16);
-        w.bytes(token);
-        w.u8(self.state as u8);
-        for v in &self.parameters {
-            write_value(&mut w, *v);
-        }
-        w.f64(self.start_time);
-        w.bool(self.stop_time.is_some());
-        w.f64(self.stop_time.unwrap_or(0.0));
-        for v in &self.inputs {
-            write_value(&mut w, *v);
-        }
-        M::write_saved(&self.saved, &mut w);
-        let sum = fnv1a64(w.as_slice());
-        w.u64(sum);
-        w.into_bytes()
+        let body = Body {
+            token: M::token().to_string(),
+            state: self.state as u8,
+            parameters: self.parameters.clone(),
+            start_time: self.start_time,
+            stop_time: self.stop_time,
+            inputs: self.inputs.clone(),
+            saved: &self.saved,
+        };
+        let mut bytes = Vec::with_capacity(2048);
+        bytes.extend_from_slice(M::INFO.state_magic);
+        bytes.extend_from_slice(&M::INFO.state_version.to_le_bytes());
+        // (Serialising into memory fails only for types serde cannot express: none here.)
+        let mut bytes = postcard::to_extend(&body, bytes).expect("a serialisable snapshot");
+        let sum = crc32fast::hash(&bytes);
+        bytes.extend_from_slice(&sum.to_le_bytes());
+        bytes
     }
 
     pub fn deserialize(bytes: &[u8]) -> Result<Snapshot<M>, String> {
@@ -122,7 +140,7 @@ impl<M: FmuModel> Snapshot<M> {
 
     fn parse(bytes: &[u8]) -> Result<Snapshot<M>, String> {
         let info = &M::INFO;
-        if bytes.len() < 8 + 4 + 2 + 8 {
+        if bytes.len() < HEADER + 1 + CHECKSUM {
             return Err(format!(
                 "{} bytes are too few for an FMU state",
                 bytes.len()
@@ -131,51 +149,48 @@ impl<M: FmuModel> Snapshot<M> {
         if &bytes[..8] != info.state_magic {
             return Err(format!("the bytes are not a {} FMU state", info.identifier));
         }
-        let body_len = bytes.len() - 8;
-        let mut r = StateReader::new(bytes, 8, body_len);
-        let e = |e: crate::fmu::StateError| e.to_string();
-        let version = r.u32().map_err(e)?;
+        let version = u32::from_le_bytes([bytes[8], bytes[9], bytes[10], bytes[11]]);
         if version != info.state_version {
             return Err(format!(
                 "the state has format version {version}; this FMU reads version {}",
                 info.state_version
             ));
         }
-        let (body, sum) = bytes.split_at(body_len);
-        let mut sum_bytes = [0u8; 8];
-        sum_bytes.copy_from_slice(sum);
-        let token_len = r.u16().map_err(e)? as usize;
-        let token = r.take(token_len).map_err(e)?;
-        if token != M::token().as_bytes() {
-            return Err(format!(
-                "the state belongs to another model (token {}; this FMU is {})",
-                String::from_utf8_lossy(token),
-                M::token()
-            ));
+        let (content, sum) = bytes.split_at(bytes.len() - CHECKSUM);
+        let body = &content[HEADER..];
+        let malformed = |e: postcard::Error| format!("the state is malformed ({e})");
+        // The token first: another model's state is named as such even if corrupted (a token
+        // that cannot be read is a corruption the checksum names).
+        if let Ok((token, _)) = postcard::take_from_bytes::<&str>(body) {
+            if token != M::token() {
+                return Err(format!(
+                    "the state belongs to another model (token {token}; this FMU is {})",
+                    M::token()
+                ));
+            }
         }
-        if fnv1a64(body) != u64::from_le_bytes(sum_bytes) {
+        if crc32fast::hash(content) != u32::from_le_bytes([sum[0], sum[1], sum[2], sum[3]]) {
             return Err("the checksum does not match: the bytes are corrupted or truncated".into());
         }
-        let state = FmiState::from_byte(r.u8().map_err(e)?).ok_or("invalid FMI state")?;
-        let parameters = read_values::<M>(&mut r, Causality::Parameter)?;
-        let start_time = r.f64().map_err(e)?;
-        let has_stop = r.bool("stop-time").map_err(e)?;
-        let stop = r.f64().map_err(e)?;
-        let inputs = read_values::<M>(&mut r, Causality::Input)?;
-        let saved = M::read_saved(state, &mut r).map_err(e)?;
-        if !r.at_end() {
+        let (body, rest) = postcard::take_from_bytes::<Body<M::Saved>>(body).map_err(malformed)?;
+        if !rest.is_empty() {
             return Err("the state has trailing bytes".into());
         }
-        if !start_time.is_finite() || (has_stop && !stop.is_finite()) {
+        let state = FmiState::from_byte(body.state)
+            .ok_or_else(|| format!("invalid FMI state {} in the state", body.state))?;
+        check_values::<M>(&body.parameters, Causality::Parameter)?;
+        check_values::<M>(&body.inputs, Causality::Input)?;
+        if !body.start_time.is_finite() || body.stop_time.is_some_and(|t| !t.is_finite()) {
             return Err("the start or stop time is not finite".into());
         }
+        M::check_saved(state, &body.saved)?;
         Ok(Snapshot {
             state,
-            parameters,
-            start_time,
-            stop_time: has_stop.then_some(stop),
-            inputs,
-            saved,
+            parameters: body.parameters,
+            start_time: body.start_time,
+            stop_time: body.stop_time,
+            inputs: body.inputs,
+            saved: body.saved,
         })
     }
 }

@@ -4,10 +4,8 @@
 //! own, the same sum). The FMI layer knows no physics, so it keeps its own two-part sum
 //! (Knuth's TwoSum) rather than the physics crate's double-double type.
 
-use super::bytes::{StateError, StateReader, StateWriter};
-
 /// The elapsed time as hi + lo, |lo| <= ulp(hi)/2.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[derive(Debug, Clone, Copy, PartialEq, Default, serde::Serialize, serde::Deserialize)]
 pub struct Clock {
     hi: f64,
     lo: f64,
@@ -30,22 +28,19 @@ impl Clock {
         self.lo = lo - (self.hi - s);
     }
 
-    /// hi, lo f64.
-    pub fn write(&self, w: &mut StateWriter) {
-        w.f64(self.hi);
-        w.f64(self.lo);
-    }
-
-    /// As [`Clock::write`] wrote it; refuses a negative or non-finite time.
-    pub fn read(r: &mut StateReader) -> Result<Clock, StateError> {
-        let hi = r.finite("the time since the start")?;
-        let lo = r.finite("the time since the start")?;
-        if hi < 0.0 || lo.abs() > hi * f64::EPSILON {
-            return Err(StateError::Invalid(format!(
-                "the time since the start ({hi} + {lo}) is not a sum of steps"
-            )));
+    /// Refuses what no sum of steps gives (for a deserialised FMU state): a negative or
+    /// non-finite time, or a low part beyond the high part's rounding.
+    pub fn check(&self) -> Result<(), String> {
+        let (hi, lo) = (self.hi, self.lo);
+        if !(hi.is_finite() && lo.is_finite()) {
+            return Err("the time since the start is not finite in the state".into());
         }
-        Ok(Clock { hi, lo })
+        if hi < 0.0 || lo.abs() > hi * f64::EPSILON {
+            return Err(format!(
+                "the time since the start ({hi} + {lo}) is not a sum of steps"
+            ));
+        }
+        Ok(())
     }
 }
 
@@ -62,10 +57,19 @@ mod tests {
         // The f64 sum drifts by about 1e-10 s here; the double-double sum is 1000 to rounding
         // of its parts (1e-3 itself is not exact: 1e6 of it is 1000 + 2e-14).
         assert!((c.elapsed() - 1000.0).abs() < 1e-12, "{}", c.elapsed());
-        let mut w = StateWriter::new();
-        c.write(&mut w);
-        let bytes = w.into_bytes();
-        let back = Clock::read(&mut StateReader::new(&bytes, 0, bytes.len()));
-        assert_eq!(back, Ok(c));
+        assert_eq!(c.check(), Ok(()));
+    }
+
+    #[test]
+    fn what_no_sum_of_steps_gives_is_refused() {
+        for (hi, lo) in [
+            (-1.0, 0.0),
+            (1.0, 1e-10),
+            (f64::NAN, 0.0),
+            (1.0, f64::INFINITY),
+        ] {
+            assert!(Clock { hi, lo }.check().is_err(), "{hi} + {lo}");
+        }
+        assert_eq!(Clock { hi: 1.0, lo: 1e-17 }.check(), Ok(()));
     }
 }

@@ -12,12 +12,10 @@
 //! the instantiation token. A model writes none of that: it says what its variables are and
 //! how they are read, written, initialised, stepped and saved.
 
-pub mod bytes;
 pub mod clock;
 pub mod state;
 pub mod table;
 
-pub use bytes::{StateError, StateReader, StateWriter};
 pub use clock::Clock;
 pub use state::FmiState;
 pub use table::{
@@ -123,8 +121,10 @@ pub trait FmuModel: Sized + Send + 'static {
     /// How one row of the table is read and written (the table's `access` column).
     type Access: Copy + Send + Sync + 'static;
     /// The model's part of an FMU state: what besides the parameters, inputs, FMI state and
-    /// start and stop times determines its future.
-    type Saved: Clone + Send + 'static;
+    /// start and stop times determines its future. Serialised with serde into the snapshot's
+    /// envelope (`c_api/snapshot.rs`); [`FmuModel::check_saved`] refuses what no instance can
+    /// have.
+    type Saved: Clone + Send + serde::Serialize + serde::de::DeserializeOwned + 'static;
 
     /// What the model is.
     const INFO: ModelInfo;
@@ -186,10 +186,11 @@ pub trait FmuModel: Sized + Send + 'static {
 
     /// The model's part of an FMU state in `state`.
     fn save(&self, state: FmiState) -> Self::Saved;
-    /// Its bytes.
-    fn write_saved(saved: &Self::Saved, w: &mut StateWriter);
-    /// From bytes, refusing what no instance in `state` can have.
-    fn read_saved(state: FmiState, r: &mut StateReader) -> Result<Self::Saved, StateError>;
+    /// A deserialised saved part, refused (with what is wrong) if no instance in `state` can
+    /// have it: values out of their ranges, parts that do not fit the state. Default: none.
+    fn check_saved(_state: FmiState, _saved: &Self::Saved) -> Result<(), String> {
+        Ok(())
+    }
     /// fmi2SetFMUstate: takes the saved part over (parameters and inputs are already set).
     fn restore(&mut self, state: FmiState, saved: &Self::Saved) -> Result<(), FmuError>;
 

@@ -89,7 +89,7 @@ impl ScalarType {
 }
 
 /// One value of any scalar type.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Value {
     Real(f64),
     Integer(i32),
