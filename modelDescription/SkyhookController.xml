@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="SkyhookController" guid="{ec3dd73c-a30c-1255-6bcd-c7b959eab2b1}" description="Skyhook (and groundhook) damping law for the two suspension actuators of a two-axle vehicle: forces between carbody and wheelsets from the carbody bounce and pitch rates and the wheelset velocities (z positive down, compression positive), with saturation" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="SkyhookController" guid="{72d3d26d-9197-3468-77ff-658e306c7889}" description="Skyhook (and groundhook) damping law for the two suspension actuators of a two-axle vehicle: forces between carbody and wheelsets from the carbody bounce and pitch rates and the wheelset velocities (z positive down, compression positive), with saturation" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="SkyhookController" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="false" maxOutputDerivativeOrder="0" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -77,10 +77,10 @@
       <Unknown index="13" dependencies="6 7 9" dependenciesKind="dependent dependent dependent"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="10" dependencies="1 2 3 4 5 6 7 8"/>
-      <Unknown index="11" dependencies="1 2 3 4 5 6 7 9"/>
-      <Unknown index="12" dependencies="1 2 3 4 5 6 7 8"/>
-      <Unknown index="13" dependencies="1 2 3 4 5 6 7 9"/>
+      <Unknown index="10" dependencies="1 3 4 5 6 7 8"/>
+      <Unknown index="11" dependencies="2 3 4 5 6 7 9"/>
+      <Unknown index="12" dependencies="1 3 4 5 6 7 8"/>
+      <Unknown index="13" dependencies="2 3 4 5 6 7 9"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

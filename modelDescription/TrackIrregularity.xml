@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackIrregularity" guid="{d8f54f32-ddbd-a05f-e78a-d2c2e638c349}" description="Vertical rail-surface irregularity under the two wheels of a two-axle vehicle (down positive: a dip): cosine dip, dipped joint, sinusoid or a random profile from the German or FRA track spectra, with its rate" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackIrregularity" guid="{c60fbea6-05ef-5c2b-1ab4-e997cfd55e5f}" description="Vertical rail-surface irregularity under the two wheels of a two-axle vehicle (down positive: a dip): cosine dip, dipped joint, sinusoid or a random profile from the German or FRA track spectra, with its rate" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackIrregularity" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="false"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -89,7 +89,7 @@
       <Unknown index="16" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13"/>
       <Unknown index="17" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 14"/>
       <Unknown index="18" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 14"/>
-      <Unknown index="19" dependencies="1 2 3 4 5 6 7 8 9 10 11 12"/>
+      <Unknown index="19" dependencies="1 7 8 9 10 11 12"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

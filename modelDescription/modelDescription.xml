@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackVehicle" guid="{10ded867-9503-fb24-0dcf-ee0b575bea0e}" description="Railway track-vehicle in-plane dynamics in closed form: an infinite Euler-Bernoulli beam on a damped Winkler foundation carrying a two-axle vehicle at constant speed (z positive down, SI units)" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackVehicle" guid="{236f5465-f9fd-d9d7-4353-7cbbbf51fea2}" description="Railway track-vehicle in-plane dynamics in closed form: an infinite Euler-Bernoulli beam on a damped Winkler foundation carrying a two-axle vehicle at constant speed (z positive down, SI units)" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackVehicle" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -425,39 +425,39 @@
       <Unknown index="101" dependencies="91 92"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="33" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="46" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="47" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="48" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="49" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="50" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="51" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="52" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="53" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="54" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="55" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="56" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="57" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="58" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="59" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="60" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="63" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="64" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
-      <Unknown index="65" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
+      <Unknown index="33" dependencies="1 2 3 4 5"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="46" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="47" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="48" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="49" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="50" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="51" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="52" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="53" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="54" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="55" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="56" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="57" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="58" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="59" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="60" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="63" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="64" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="65" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
       <Unknown index="66" dependencies=""/>
       <Unknown index="67" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 99"/>
       <Unknown index="68" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 99"/>
@@ -483,7 +483,7 @@
       <Unknown index="88" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 99"/>
       <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 99"/>
       <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 32 99"/>
-      <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22"/>
+      <Unknown index="98" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
       <Unknown index="100" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 99"/>
       <Unknown index="101" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 99"/>
     </InitialUnknowns>

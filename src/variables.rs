@@ -107,8 +107,12 @@ pub enum Access {
 }
 
 /// The parameter groups outputs depend on (ModelStructure): the paper's parameter vector and
-/// g, the initial offsets, the probe position, the sensor position.
+/// g (split into what the dynamics depend on and the constant load, which only the static part
+/// feels), the initial offsets, the probe position, the sensor position.
 pub const MODEL: Group = Group("model");
+/// The constant load: gravity g and the air-drag moment's height and coefficient (vehicle.h,
+/// vehicle.a). They move the static part only, not the frequencies or modes.
+pub const LOAD: Group = Group("load");
 pub const INITIAL: Group = Group("initial");
 pub const PROBE: Group = Group("probe");
 pub const SENSOR: Group = Group("sensor");
@@ -242,10 +246,11 @@ const fn on_names(names: &'static [&'static str]) -> Dependencies {
         kind: None,
     }
 }
-const ON_MODEL: Dependencies = on(&[MODEL]);
-const ON_MODEL_INITIAL: Dependencies = on(&[MODEL, INITIAL]);
-const ON_MODEL_INITIAL_PROBE: Dependencies = on(&[MODEL, INITIAL, PROBE]);
-const ON_MODEL_INITIAL_SENSOR: Dependencies = on(&[MODEL, INITIAL, SENSOR]);
+/// The spectrum (modes, their count): the dynamics, not the constant load.
+const ON_DYNAMICS: Dependencies = on(&[MODEL]);
+const ON_MODEL_INITIAL: Dependencies = on(&[MODEL, LOAD, INITIAL]);
+const ON_MODEL_INITIAL_PROBE: Dependencies = on(&[MODEL, LOAD, INITIAL, PROBE]);
+const ON_MODEL_INITIAL_SENSOR: Dependencies = on(&[MODEL, LOAD, INITIAL, SENSOR]);
 /// At initialisation (ModelStructure/InitialUnknowns) the outputs depend on the model, the
 /// offsets and the inputs that reach them at the release: the release has no impulse (an
 /// irregularity present from the start is no jump, docs/fmu.md), so only the physical
@@ -254,7 +259,7 @@ const ON_MODEL_INITIAL_SENSOR: Dependencies = on(&[MODEL, INITIAL, SENSOR]);
 /// accelerations). Checked against the model by tests/initial_unknowns.rs.
 const fn on_model_initial_and(names: &'static [&'static str]) -> Dependencies {
     Dependencies {
-        groups: &[MODEL, INITIAL],
+        groups: &[MODEL, LOAD, INITIAL],
         names,
         kind: None,
     }
@@ -377,7 +382,7 @@ macro_rules! mode {
                 s.vehicle_modes().nth($k - 1).map_or(f64::NAN, |$m| $value)
             }),
             group: None,
-            initial: ON_MODEL,
+            initial: ON_DYNAMICS,
             step: NONE,
         }
     };
@@ -466,7 +471,7 @@ const MAIN_ROWS: [Variable; 58] = [
         "vehicle.h",
         "m",
         None,
-        MODEL,
+        LOAD,
         "height of the air-drag line above the mass centre h",
         |s| s.params.vehicle.h
     ),
@@ -534,7 +539,7 @@ const MAIN_ROWS: [Variable; 58] = [
         "vehicle.a",
         "N.s2/m2",
         None,
-        MODEL,
+        LOAD,
         "air-drag coefficient a (drag a v^2)",
         |s| s.params.vehicle.a
     ),
@@ -562,7 +567,7 @@ const MAIN_ROWS: [Variable; 58] = [
         "g",
         "m/s2",
         None,
-        MODEL,
+        LOAD,
         "gravitational acceleration g",
         |s| s.params.g
     ),
@@ -659,7 +664,8 @@ const MAIN_ROWS: [Variable; 58] = [
         display_unit: Some("km/h"),
         access: Access::Spectrum(|s: &Spectrum| s.critical_velocity),
         group: None,
-        initial: ON_MODEL,
+        // The undamped beam's alone.
+        initial: on_names(&["track.rho", "track.A", "track.I", "track.E", "track.s"]),
         step: NONE,
     },
     // Outputs (z positive down, absolute).
@@ -971,7 +977,7 @@ pub const INTEGERS: [Variable; 1] = [Variable {
     display_unit: None,
     access: Access::Spectrum(|s: &Spectrum| s.count as f64),
     group: None,
-    initial: ON_MODEL,
+    initial: ON_DYNAMICS,
     step: NONE,
 }];
 

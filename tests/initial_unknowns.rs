@@ -52,7 +52,8 @@ fn unknowns<M: FmuModel>(m: &mut M) -> Vec<f64> {
 }
 
 /// The known's start value changed a little: Reals by 1e-3 relative (1e-3 absolute from 0),
-/// inputs by a small physical amount, Integers by one, Booleans toggled.
+/// inputs by a small physical amount, Integers by one (down from above 1: the last of a list
+/// of kinds stays valid), Booleans toggled.
 fn perturbed<M: FmuModel>(m: &mut M, known: &Variable<M::Access>) -> Value {
     let rows = [known.access];
     match known.ty {
@@ -65,7 +66,7 @@ fn perturbed<M: FmuModel>(m: &mut M, known: &Variable<M::Access>) -> Value {
         ScalarType::Integer => {
             let mut x = [0];
             m.get_integer(INIT, &rows, &mut x).expect("readable");
-            Value::Integer(x[0] + 1)
+            Value::Integer(if x[0] > 1 { x[0] - 1 } else { x[0] + 1 })
         }
         ScalarType::Boolean => {
             let mut x = [false];
@@ -371,4 +372,180 @@ fn directional_derivatives_by_parameters_in_initialization_mode() {
         checked += 1;
     }
     assert!(checked >= 30, "{checked} parameters checked");
+}
+
+/// A base point of a model's initialisation where no dependency vanishes by the start values'
+/// symmetry (a velocity of zero whatever the masses, s1 = s2 and l1 = l2 hiding the pitch):
+/// every nonzero Real parameter scaled by a seeded factor between 1 and 1.25 of its own,
+/// every Real parameter or input that starts at 0 set to a seeded value of its own between
+/// 1e-3 and 2e-3, then `choice` (values selecting alternatives: a profile's kind, a saturated
+/// controller), whose rows are left out of the scaling.
+fn generic<M: FmuModel>(choice: &[(&str, Value)]) -> M {
+    let mut m = M::new();
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut uniform = || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        (seed >> 11) as f64 / (1u64 << 53) as f64
+    };
+    for v in M::table().rows() {
+        let chosen = choice.iter().find(|(n, _)| *n == v.name);
+        if let Some((_, value)) = chosen {
+            m.set(&v.access, *value);
+            continue;
+        }
+        if matches!(v.causality, Causality::Parameter | Causality::Input)
+            && v.ty == ScalarType::Real
+        {
+            let mut x = [0.0];
+            m.get_real(INIT, &[v.access], &mut x).expect("readable");
+            let u = uniform();
+            let value = if x[0] == 0.0 {
+                1e-3 * (1.0 + u)
+            } else {
+                x[0] * 1.25f64.powf(u)
+            };
+            m.set(&v.access, Value::Real(value));
+        }
+    }
+    m
+}
+
+fn current_real<M: FmuModel>(m: &mut M, v: &Variable<M::Access>) -> f64 {
+    let mut x = [0.0];
+    m.get_real(INIT, &[v.access], &mut x).expect("readable");
+    x[0]
+}
+
+/// The converse of [`undeclared`]: the declared dependencies (unknown, known) of Real
+/// unknowns along which the unknown moves (by more than `threshold` of its value, for a known
+/// a tenth larger) at none of the base points `choices` (each a [`generic`] point). Integer and Boolean unknowns (a count, a flag) are left out: they change
+/// in steps, not along every small perturbation.
+fn declared_but_still<M: FmuModel>(
+    choices: &[&[(&str, Value)]],
+    threshold: f64,
+) -> Vec<(String, String)> {
+    let rows = M::table().rows();
+    let targets: Vec<&Variable<M::Access>> = rows
+        .iter()
+        .filter(|v| {
+            matches!(
+                v.causality,
+                Causality::Output | Causality::CalculatedParameter
+            )
+        })
+        .collect();
+    let knowns: Vec<&Variable<M::Access>> = rows
+        .iter()
+        .filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input))
+        .collect();
+    let mut moves = vec![vec![false; targets.len()]; knowns.len()];
+    for choice in choices {
+        let base = unknowns(&mut generic::<M>(choice));
+        for (k, known) in knowns.iter().enumerate() {
+            let mut m = generic::<M>(choice);
+            let value = match perturbed(&mut m, known) {
+                // A tenth, so that weak dependencies (the contact damper on the carbody's
+                // modes) show above rounding.
+                Value::Real(x) => Value::Real(x + 99.0 * (x - current_real(&mut m, known))),
+                other => other,
+            };
+            m.set(&known.access, value);
+            let now = unknowns(&mut m);
+            for t in 0..targets.len() {
+                let (a, b) = (base[t], now[t]);
+                moves[k][t] |= (b - a).abs() > threshold * a.abs().max(b.abs());
+            }
+        }
+    }
+    let mut found = Vec::new();
+    for (k, known) in knowns.iter().enumerate() {
+        for (t, target) in targets.iter().enumerate() {
+            if target.ty == ScalarType::Real && declared(target, known) && !moves[k][t] {
+                found.push((target.name.to_string(), known.name.to_string()));
+            }
+        }
+    }
+    found
+}
+
+/// Every declared dependency of the unknowns `which` moves them at one of the base points.
+fn check_declared_move<M: FmuModel>(
+    choices: &[&[(&str, Value)]],
+    threshold: f64,
+    which: impl Fn(&str) -> bool,
+) {
+    let found: Vec<_> = declared_but_still::<M>(choices, threshold)
+        .into_iter()
+        .filter(|(unknown, _)| which(unknown))
+        .collect();
+    assert!(
+        found.is_empty(),
+        "{}: {} declared dependencies along which the unknown does not move: {found:?}",
+        M::INFO.identifier,
+        found.len()
+    );
+}
+
+/// The converse for TrackVehicle's spectrum (v_critical, every mode's frequency and damping):
+/// exactly the parameters that move them are declared (the constant load g, vehicle.h,
+/// vehicle.a and the vehicle's parameters are not v_critical's; before, every parameter was
+/// declared for each). Its channel outputs (positions, velocities, forces at the release) are
+/// left to the first direction: at the release their dependencies are structurally a subset of
+/// the declared ones (the offsets are reproduced exactly by the modal sum, the static part does
+/// not feel the dampers), but that subset shows only as changes at the modal sum's rounding,
+/// 1e-12 to 1e-9 of a value, where a threshold cannot tell a weak dependency (the contact
+/// damper on the carbody's modes, 1e-9 for a tenth more k_H) from none; over-declaring is what
+/// FMI allows (a master then recomputes more than it needs, nothing is wrong).
+#[test]
+fn track_vehicle_spectrum_declares_exactly_the_parameters_it_moves_with() {
+    use Value::Boolean;
+    check_declared_move::<TrackVehicle>(
+        &[
+            &[("initial.rail_static", Boolean(false))],
+            &[("initial.rail_static", Boolean(true))],
+        ],
+        // (The roots converge to rounding; the contact damper moves the carbody's frequencies
+        // by 1e-10 for a tenth more k_H.)
+        1e-12,
+        |name| name == "v_critical" || name.starts_with("mode["),
+    );
+}
+
+/// The converse for TrackIrregularity, at one base point per profile kind with the contact
+/// points inside the defect: every declared dependency moves its unknown at one of them;
+/// random.rms declared on the random profile's parameters alone (before: on every profile
+/// parameter). The rates are left out: at initialisation they follow the input derivatives set
+/// there, which are not variables a perturbation can reach.
+#[test]
+fn track_irregularity_declares_only_what_moves_its_unknowns() {
+    use Value::{Integer, Real};
+    let kind = |k: i32| {
+        [
+            ("profile.kind", Integer(k)),
+            ("profile.x0", Real(20.0)),
+            ("contact1.x", Real(21.0)),
+            ("contact2.x", Real(23.0)),
+        ]
+    };
+    let (a, b, c, d) = (kind(1), kind(2), kind(3), kind(4));
+    check_declared_move::<TrackIrregularity>(&[&a, &b, &c, &d], 1e-9, |name| {
+        !name.ends_with("_dot")
+    });
+}
+
+/// The converse for SkyhookController, unsaturated and saturated, with a groundhook gain:
+/// actuator i's force declares its own lever L_i only (before: both).
+#[test]
+fn skyhook_controller_declares_only_what_moves_its_unknowns() {
+    use Value::Real;
+    check_declared_move::<SkyhookController>(
+        &[
+            &[("c_ground", Real(2e4))],
+            &[("c_ground", Real(2e4)), ("F_max", Real(1.0))],
+        ],
+        1e-9,
+        |_| true,
+    );
 }

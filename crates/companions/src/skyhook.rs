@@ -236,9 +236,30 @@ macro_rules! input {
 
 const INPUTS_1: &[&str] = &["carbody.z_dot", "carbody.psi_dot", "wheelset1.Z_dot"];
 const INPUTS_2: &[&str] = &["carbody.z_dot", "carbody.psi_dot", "wheelset2.Z_dot"];
+/// At initialisation actuator i's force depends on its own lever L_i only (F_i = c_sky
+/// (z_dot - L_i psi_dot) - c_ground Z_i_dot), the gains, the saturation and its inputs
+/// (checked both ways by tests/initial_unknowns.rs).
+const INITIAL_1: &[&str] = &[
+    "vehicle.l1",
+    "c_sky",
+    "c_ground",
+    "F_max",
+    "carbody.z_dot",
+    "carbody.psi_dot",
+    "wheelset1.Z_dot",
+];
+const INITIAL_2: &[&str] = &[
+    "vehicle.l2",
+    "c_sky",
+    "c_ground",
+    "F_max",
+    "carbody.z_dot",
+    "carbody.psi_dot",
+    "wheelset2.Z_dot",
+];
 
 macro_rules! output {
-    ($name:literal, $ty:ident, $variability:ident, $unit:expr, $display:expr, $access:expr, $inputs:expr, $desc:literal) => {
+    ($name:literal, $ty:ident, $variability:ident, $unit:expr, $display:expr, $access:expr, $inputs:expr, $initial:expr, $desc:literal) => {
         Variable {
             name: $name,
             description: $desc,
@@ -250,8 +271,8 @@ macro_rules! output {
             access: $access,
             group: None,
             initial: Dependencies {
-                groups: &[CONTROLLER],
-                names: $inputs,
+                groups: &[],
+                names: $initial,
                 kind: None,
             },
             // The saturation makes the dependence nonlinear.
@@ -337,6 +358,7 @@ const ROWS: [Variable<Access>; 13] = [
         Some("kN"),
         Access::Force(0),
         INPUTS_1,
+        INITIAL_1,
         "leading actuator force between carbody and wheelset (compression positive: carbody up, wheelset down)"
     ),
     output!(
@@ -347,6 +369,7 @@ const ROWS: [Variable<Access>; 13] = [
         Some("kN"),
         Access::Force(1),
         INPUTS_2,
+        INITIAL_2,
         "trailing actuator force between carbody and wheelset (compression positive)"
     ),
     output!(
@@ -357,6 +380,7 @@ const ROWS: [Variable<Access>; 13] = [
         None,
         Access::Saturated(0),
         INPUTS_1,
+        INITIAL_1,
         "the leading actuator's demanded force exceeds F_max"
     ),
     output!(
@@ -367,6 +391,7 @@ const ROWS: [Variable<Access>; 13] = [
         None,
         Access::Saturated(1),
         INPUTS_2,
+        INITIAL_2,
         "the trailing actuator's demanded force exceeds F_max"
     ),
 ];

@@ -260,9 +260,18 @@ pub const ROWS: [Variable<Access>; 19] = [
         display_unit: Some("mm"),
         access: Access::Rms,
         group: None,
+        // The random profile's parameters and the kind (0 for the others).
         initial: Dependencies {
-            groups: &[PROFILE],
-            names: &[],
+            groups: &[],
+            names: &[
+                "profile.kind",
+                "random.spectrum",
+                "random.lambda_min",
+                "random.lambda_max",
+                "random.harmonics",
+                "random.seed",
+                "random.scale",
+            ],
             kind: None,
         },
         step: Dependencies::NONE,
