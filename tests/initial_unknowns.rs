@@ -76,27 +76,33 @@ fn perturbed<M: FmuModel>(m: &mut M, known: &Variable<M::Access>) -> Value {
     }
 }
 
+/// The initial unknowns (outputs, calculated parameters) and the knowns (parameters, inputs)
+/// of a model's table.
+#[allow(clippy::type_complexity)]
+fn unknown_and_known_rows<M: FmuModel>() -> (
+    Vec<&'static Variable<M::Access>>,
+    Vec<&'static Variable<M::Access>>,
+) {
+    let rows = M::table().rows();
+    let of = |kinds: [Causality; 2]| {
+        rows.iter()
+            .filter(|v| kinds.contains(&v.causality))
+            .collect::<Vec<_>>()
+    };
+    (
+        of([Causality::Output, Causality::CalculatedParameter]),
+        of([Causality::Parameter, Causality::Input]),
+    )
+}
+
 /// The undeclared dependencies found: (unknown, known) names with the values before and
 /// after. An unknown moves with a known if its change exceeds 1e-9 of its value and 1e-9 of its
 /// largest change over all the knowns (rounding: the forced part's modal sum reproduces the
 /// physical release to a few ulps of its terms, which the damper's impulse B_1 u makes large
 /// next to a velocity that is zero).
 fn undeclared<M: FmuModel>() -> Vec<(String, String)> {
-    let rows = M::table().rows();
-    let targets: Vec<&Variable<M::Access>> = rows
-        .iter()
-        .filter(|v| {
-            matches!(
-                v.causality,
-                Causality::Output | Causality::CalculatedParameter
-            )
-        })
-        .collect();
+    let (targets, knowns) = unknown_and_known_rows::<M>();
     let base = unknowns(&mut M::new());
-    let knowns: Vec<&Variable<M::Access>> = rows
-        .iter()
-        .filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input))
-        .collect();
     let moved: Vec<Vec<f64>> = knowns
         .iter()
         .map(|known| {
@@ -420,26 +426,14 @@ fn current_real<M: FmuModel>(m: &mut M, v: &Variable<M::Access>) -> f64 {
 
 /// The converse of [`undeclared`]: the declared dependencies (unknown, known) of Real
 /// unknowns along which the unknown moves (by more than `threshold` of its value, for a known
-/// a tenth larger) at none of the base points `choices` (each a [`generic`] point). Integer and Boolean unknowns (a count, a flag) are left out: they change
-/// in steps, not along every small perturbation.
+/// a tenth larger) at none of the base points `choices` (each a [`generic`] point). Integer
+/// and Boolean unknowns (a count, a flag) are left out: they change in steps, not along every
+/// small perturbation.
 fn declared_but_still<M: FmuModel>(
     choices: &[&[(&str, Value)]],
     threshold: f64,
 ) -> Vec<(String, String)> {
-    let rows = M::table().rows();
-    let targets: Vec<&Variable<M::Access>> = rows
-        .iter()
-        .filter(|v| {
-            matches!(
-                v.causality,
-                Causality::Output | Causality::CalculatedParameter
-            )
-        })
-        .collect();
-    let knowns: Vec<&Variable<M::Access>> = rows
-        .iter()
-        .filter(|v| matches!(v.causality, Causality::Parameter | Causality::Input))
-        .collect();
+    let (targets, knowns) = unknown_and_known_rows::<M>();
     let mut moves = vec![vec![false; targets.len()]; knowns.len()];
     for choice in choices {
         let base = unknowns(&mut generic::<M>(choice));
