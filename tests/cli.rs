@@ -266,3 +266,104 @@ fn frf_writes_log_spaced_exact_and_model_columns() {
         "{err}"
     );
 }
+
+/// `--config` (issue 10's interface): the paper's wagon from configs/wagon.json gives today's
+/// output to the byte, for modes, simulate and frf; the track and speed still come from
+/// --params; a vehicle given twice, an invalid configuration and a vehicle the model cannot
+/// solve yet are refused with what to change.
+#[test]
+fn config_gives_the_wagon_and_refuses_what_cannot_be_solved_yet() {
+    let repo = env!("CARGO_MANIFEST_DIR");
+    let wagon = format!("{repo}/configs/wagon.json");
+    let run = |args: &[&str]| bin().args(args).output().unwrap();
+    let same = |args: &[&str]| {
+        let plain = run(args);
+        let mut with = args.to_vec();
+        with.extend(["--config", wagon.as_str()]);
+        let config = run(&with);
+        assert!(
+            plain.status.success() && config.status.success(),
+            "{args:?}"
+        );
+        assert_eq!(plain.stdout, config.stdout, "{args:?}");
+    };
+    let fast = temp("fast-track.json", r#"{"v": 90, "track": {"s": 1e8}}"#);
+    let fast = fast.to_str().unwrap();
+    same(&["modes", "--json"]);
+    same(&["modes", "--json", "--params", fast]);
+    same(&[
+        "frf",
+        "--input",
+        "irregularity1.r",
+        "--output",
+        "contact1.F",
+        "--f-min",
+        "1",
+        "--f-max",
+        "100",
+        "--points",
+        "5",
+    ]);
+    let csv = |name: &str| {
+        std::env::temp_dir()
+            .join(format!("trackvehicle-cli-{}-{name}", std::process::id()))
+            .to_str()
+            .unwrap()
+            .to_string()
+    };
+    let (a, b) = (csv("plain.csv"), csv("config.csv"));
+    let offsets = temp("offsets.json", r#"{"z1": 0.01}"#);
+    let offsets = offsets.to_str().unwrap();
+    let sim = [
+        "simulate",
+        "--t-end",
+        "0.05",
+        "--dt",
+        "0.001",
+        "--initial",
+        offsets,
+        "--csv",
+    ];
+    assert!(run(&[&sim[..], &[a.as_str()]].concat()).status.success());
+    assert!(
+        run(&[&sim[..], &[b.as_str(), "--config", wagon.as_str()]].concat())
+            .status
+            .success()
+    );
+    assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+    let refused = |args: &[&str], needles: &[&str]| {
+        let out = run(args);
+        let err = String::from_utf8_lossy(&out.stderr).to_string();
+        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+        for n in needles {
+            assert!(err.contains(n), "{args:?}: {err}");
+        }
+    };
+    let coach = format!("{repo}/configs/coach.json");
+    refused(
+        &["modes", "--config", &coach],
+        &["coach.json", "3 bodies and 4 wheelsets", "issue 10"],
+    );
+    let twice = temp("twice.json", r#"{"vehicle": {"m": 1e4}}"#);
+    refused(
+        &[
+            "modes",
+            "--params",
+            twice.to_str().unwrap(),
+            "--config",
+            &wagon,
+        ],
+        &["\"vehicle\" is given by the configuration"],
+    );
+    let text = std::fs::read_to_string(&wagon)
+        .unwrap()
+        .replace("\"to\": \"wheelset2\"", "\"to\": \"wheelset9\"");
+    let bad = temp("bad-wagon.json", &text);
+    refused(
+        &["modes", "--config", bad.to_str().unwrap()],
+        &[
+            "vehicles[0].suspensions[1].to",
+            "no body or wheelset \"wheelset9\"",
+        ],
+    );
+}

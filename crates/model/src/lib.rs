@@ -8,6 +8,7 @@
 
 pub mod beam;
 pub mod cmath;
+pub mod config;
 mod counting;
 pub mod dd;
 pub mod diagnosis;

@@ -2,9 +2,11 @@
 //! (clap; `trackvehicle help` and `trackvehicle <command> --help` list every option).
 //!
 //! ```text
-//! trackvehicle modes    [--params FILE] [--json]
-//! trackvehicle simulate [--params FILE] --t-end T --dt H [--initial FILE] --csv OUT
-//! trackvehicle frf      [--params FILE] --input NAME --output NAME --f-min F --f-max F
+//! trackvehicle modes    [--params FILE] [--config CONFIG] [--json]
+//! trackvehicle simulate [--params FILE] [--config CONFIG] --t-end T --dt H [--initial FILE]
+//!                       --csv OUT
+//! trackvehicle frf      [--params FILE] [--config CONFIG] --input NAME --output NAME
+//!                       --f-min F --f-max F
 //!                       --points N [--model] [--probe-xi XI] [--csv OUT]
 //! trackvehicle model-description [MODEL] | variables [MODEL] | fmus
 //! trackvehicle package MODEL --binary LIB -o OUT.fmu
@@ -21,6 +23,7 @@ use std::process::ExitCode;
 use clap::builder::PossibleValuesParser;
 use clap::{Parser, Subcommand};
 
+use trackvehicle::model::config::TrainConfig;
 use trackvehicle::model::diagnosis::explain;
 use trackvehicle::model::forced::exact::ExactModel;
 use trackvehicle::model::forced::realization::PROBE;
@@ -129,6 +132,10 @@ struct ParamsArg {
     /// missing keys take the defaults of shared/paper/NOTES.md.
     #[arg(long = "params", value_name = "FILE")]
     file: Option<String>,
+    /// A vehicle configuration (configs/*.json, docs/vehicles.md): the vehicle and contact,
+    /// the track, v and g from --params or the defaults. Today only the paper's wagon solves.
+    #[arg(long = "config", value_name = "CONFIG")]
+    config: Option<String>,
 }
 
 fn positive(text: &str) -> Result<f64, String> {
@@ -171,10 +178,34 @@ fn read(path: &str) -> Result<String, Failure> {
 }
 
 fn params(arg: &ParamsArg) -> Result<Params, Failure> {
-    let p = match arg.file.as_deref() {
-        Some(path) => Params::from_json(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))?,
+    let mut p = match arg.file.as_deref() {
+        Some(path) => {
+            let text = read(path)?;
+            if arg.config.is_some() {
+                // The vehicle in one place: the configuration's.
+                let keys: serde_json::Value = serde_json::from_str(&text)
+                    .or_else(|e| fail(format!("{path}: invalid parameter file: {e}")))?;
+                if let Some(k) = ["vehicle", "contact"]
+                    .iter()
+                    .find(|k| keys.get(**k).is_some())
+                {
+                    return fail(format!(
+                        "{path}: \"{k}\" is given by the configuration with --config; leave \
+                         only \"track\", \"v\" and \"g\" here"
+                    ));
+                }
+            }
+            Params::from_json(&text).or_else(|e| fail(format!("{path}: {e}")))?
+        }
         None => Params::default(),
     };
+    if let Some(path) = arg.config.as_deref() {
+        let config =
+            TrainConfig::from_json(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))?;
+        p = config
+            .wagon_params(&p)
+            .or_else(|e| fail(format!("{path}: {}", e.message)))?;
+    }
     p.validate_ranges().or_else(|e| fail(e.to_string()))?;
     Ok(p)
 }

@@ -1,0 +1,185 @@
+use super::*;
+
+const WAGON: &str = include_str!("../../../../configs/wagon.json");
+const SHIPPED: [(&str, &str); 4] = [
+    ("wagon", WAGON),
+    ("coach", include_str!("../../../../configs/coach.json")),
+    ("train4", include_str!("../../../../configs/train4.json")),
+    ("freight", include_str!("../../../../configs/freight.json")),
+];
+
+#[test]
+fn every_shipped_configuration_is_valid() {
+    for (name, text) in SHIPPED {
+        let c = TrainConfig::from_json(text).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(c.name, name);
+        assert!(
+            !c.description.is_empty(),
+            "{name}: says where its values come from"
+        );
+    }
+}
+
+/// The paper's wagon maps onto the defaults of the model to the bit (so every result computed
+/// from it, frequencies, static part, responses, FMU outputs, is today's exactly).
+#[test]
+fn the_wagon_configuration_is_the_papers_defaults() {
+    let c = TrainConfig::from_json(WAGON).expect("valid");
+    let p = c.wagon_params(&Params::default()).expect("a wagon");
+    assert_eq!(p, Params::default());
+    // Also with the vehicle listed the other way round (wheelsets and suspensions in another
+    // order): the leading wheelset is the one ahead.
+    let mut r = c.clone();
+    r.vehicles[0].wheelsets.reverse();
+    r.vehicles[0].suspensions.reverse();
+    assert_eq!(r.wagon_params(&Params::default()).expect("a wagon"), p);
+}
+
+#[test]
+fn the_other_shipped_vehicles_are_refused_by_the_wagon_model_saying_why() {
+    for (name, text) in &SHIPPED[1..] {
+        let c = TrainConfig::from_json(text).expect("valid");
+        let e = c.wagon_params(&Params::default()).unwrap_err();
+        assert!(
+            e.message.contains("only the paper's two-axle wagon") && e.message.contains("issue 10"),
+            "{name}: {e}"
+        );
+    }
+}
+
+/// Each physically impossible configuration is refused with the path of what is wrong and what
+/// to change.
+#[test]
+fn impossible_configurations_are_refused_with_their_path() {
+    let coach: serde_json::Value = serde_json::from_str(SHIPPED[1].1).expect("the coach as JSON");
+    // (what, the change to the coach, the path, what the message says)
+    type Change = Box<dyn Fn(&mut serde_json::Value)>;
+    let cases: Vec<(&str, Change, &str, &str)> = vec![
+        (
+            "a suspension to a body that does not exist",
+            Box::new(|c| c["vehicles"][0]["suspensions"][2]["to"] = "bogie3".into()),
+            "vehicles[0].suspensions[2].to",
+            "no body or wheelset \"bogie3\" in vehicle \"coach\"",
+        ),
+        (
+            "a suspension hanging from a wheelset",
+            Box::new(|c| c["vehicles"][0]["suspensions"][2]["from"] = "wheelset2".into()),
+            "vehicles[0].suspensions[2].from",
+            "is a wheelset",
+        ),
+        (
+            "a negative mass",
+            Box::new(|c| c["vehicles"][0]["bodies"][1]["mass"] = (-2615.0).into()),
+            "vehicles[0].bodies[1].mass",
+            "outside the physical range",
+        ),
+        (
+            "a floating bogie (its primary suspensions gone)",
+            Box::new(|c| {
+                let s = c["vehicles"][0]["suspensions"]
+                    .as_array_mut()
+                    .expect("a list");
+                s.retain(|e| e["from"] != "bogie2");
+                c["vehicles"][0]["wheelsets"]
+                    .as_array_mut()
+                    .expect("a list")
+                    .truncate(2);
+            }),
+            "vehicles[0].bodies[2]",
+            "floats",
+        ),
+        (
+            "coinciding wheels",
+            Box::new(|c| c["vehicles"][0]["wheelsets"][1]["x"] = 10.7.into()),
+            "vehicles[0].wheelsets[1]",
+            "at least 0.2 m apart",
+        ),
+        (
+            "a wheel beyond its vehicle's reach",
+            Box::new(|c| c["vehicles"][0]["wheelsets"][0]["x"] = 80.0.into()),
+            "vehicles[0].wheelsets[0].x",
+            "within 50 m",
+        ),
+        (
+            "a pitching body held at one point",
+            Box::new(|c| {
+                let s = c["vehicles"][0]["suspensions"]
+                    .as_array_mut()
+                    .expect("a list");
+                s.retain(|e| e["name"] != "secondary2");
+                s.push(serde_json::json!({"name": "secondary2", "from": "carbody",
+                    "to": "bogie2", "x": 9.5, "stiffness": 0.86e6}));
+            }),
+            "vehicles[0].bodies[0].pitch_inertia",
+            "its pitch floats",
+        ),
+        (
+            "a wheelset that carries nothing",
+            Box::new(|c| {
+                let s = c["vehicles"][0]["suspensions"]
+                    .as_array_mut()
+                    .expect("a list");
+                s.retain(|e| e["to"] != "wheelset4");
+            }),
+            "vehicles[0].wheelsets[3]",
+            "carries nothing",
+        ),
+        (
+            "two bodies of one name",
+            Box::new(|c| c["vehicles"][0]["bodies"][2]["name"] = "bogie1".into()),
+            "vehicles[0].bodies[2].name",
+            "a second body or wheelset named \"bogie1\"",
+        ),
+        (
+            "no contact anywhere",
+            Box::new(|c| {
+                c.as_object_mut().expect("an object").remove("contact");
+            }),
+            "vehicles[0].wheelsets[0].contact",
+            "no contact parameters",
+        ),
+        (
+            "an unknown key",
+            Box::new(|c| c["vehicles"][0]["bodies"][0]["masss"] = 1.0.into()),
+            "line",
+            "unknown field `masss`",
+        ),
+    ];
+    for (what, change, path, needle) in cases {
+        let mut c = coach.clone();
+        change(&mut c);
+        let e = TrainConfig::from_json(&c.to_string()).expect_err(what);
+        assert!(
+            e.path.starts_with(path) && e.message.contains(needle),
+            "{what}: {e}"
+        );
+    }
+}
+
+/// A train's vehicles: unique names, couplers between neighbours only, no two wheels of
+/// different vehicles at one place.
+#[test]
+fn trains_are_checked_across_their_vehicles() {
+    let train: serde_json::Value = serde_json::from_str(SHIPPED[2].1).expect("JSON");
+    let mut overlapping = train.clone();
+    overlapping["vehicles"][1]["position"] = (-21.56).into();
+    let e = TrainConfig::from_json(&overlapping.to_string()).unwrap_err();
+    assert!(
+        e.path.starts_with("vehicles[") && e.message.contains("apart"),
+        "{e}"
+    );
+    let mut coupled = train.clone();
+    coupled["couplers"] = serde_json::json!([{"between": ["coach1", "coach3"],
+        "bodies": ["carbody", "carbody"], "x": [-13.0, 13.0], "stiffness": 1e6}]);
+    let e = TrainConfig::from_json(&coupled.to_string()).unwrap_err();
+    assert!(
+        e.path == "couplers[0].between" && e.message.contains("neighbours"),
+        "{e}"
+    );
+    coupled["couplers"][0]["between"][1] = "coach2".into();
+    TrainConfig::from_json(&coupled.to_string()).expect("a coupler between neighbours");
+    let mut twins = train;
+    twins["vehicles"][3]["name"] = "coach1".into();
+    let e = TrainConfig::from_json(&twins.to_string()).unwrap_err();
+    assert_eq!(e.path, "vehicles[3].name", "{e}");
+}
