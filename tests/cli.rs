@@ -367,3 +367,40 @@ fn config_gives_the_wagon_and_refuses_what_cannot_be_solved_yet() {
         ],
     );
 }
+
+/// `statics` for any configuration: the coach's four wheels each carry a quarter of the
+/// carbody, half a bogie and a wheelset (statically determinate: the closed form), as JSON; the
+/// wagon's by default equals `modes --json`'s static contact forces.
+#[test]
+fn statics_gives_every_wheel_of_any_configuration() {
+    let coach = format!("{}/configs/coach.json", env!("CARGO_MANIFEST_DIR"));
+    let out = bin()
+        .args(["statics", "--json", "--config", &coach])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let wheels = v["wheels"].as_array().unwrap();
+    assert_eq!(wheels.len(), 4);
+    let expected = 9.81 * (32000.0 / 4.0 + 2615.0 / 2.0 + 1813.0);
+    for w in wheels {
+        let f = w["contact_force"].as_f64().unwrap();
+        assert!((f - expected).abs() < 1e-9 * expected, "{w}");
+    }
+    assert_eq!(v["elements"].as_array().unwrap().len(), 6);
+    let wagon = bin().args(["statics", "--json"]).output().unwrap();
+    let modes = bin().args(["modes", "--json"]).output().unwrap();
+    let a: serde_json::Value = serde_json::from_slice(&wagon.stdout).unwrap();
+    let b: serde_json::Value = serde_json::from_slice(&modes.stdout).unwrap();
+    for i in 0..2 {
+        let (x, y) = (
+            a["wheels"][i]["contact_force"].as_f64().unwrap(),
+            b["static"]["contact_force"][i].as_f64().unwrap(),
+        );
+        assert!((x - y).abs() < 1e-9 * y, "{x} vs {y}");
+    }
+}

@@ -20,6 +20,7 @@ pub mod spectrum;
 pub mod statics;
 pub mod system;
 mod tracking;
+pub mod train;
 
 pub use error::ModelError;
 pub use params::Params;

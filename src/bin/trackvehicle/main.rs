@@ -3,6 +3,7 @@
 //!
 //! ```text
 //! trackvehicle modes    [--params FILE] [--config CONFIG] [--json]
+//! trackvehicle statics  [--params FILE] [--config CONFIG] [--json]
 //! trackvehicle simulate [--params FILE] [--config CONFIG] --t-end T --dt H [--initial FILE]
 //!                       --csv OUT
 //! trackvehicle frf      [--params FILE] [--config CONFIG] --input NAME --output NAME
@@ -28,6 +29,7 @@ use trackvehicle::model::diagnosis::explain;
 use trackvehicle::model::forced::exact::ExactModel;
 use trackvehicle::model::forced::realization::PROBE;
 use trackvehicle::model::forced::{ForcedResponse, Input};
+use trackvehicle::model::train::Train;
 use trackvehicle::model::{
     Channel, FreeResponse, InitialOffsets, Params, Spectrum, StaticSolution, VehicleSelection,
 };
@@ -47,6 +49,20 @@ enum Command {
     Modes {
         #[command(flatten)]
         params: ParamsArg,
+        /// Machine-readable output.
+        #[arg(long)]
+        json: bool,
+    },
+    /// The static part of any configuration (--config; default the paper's wagon): every
+    /// wheel's contact force and rail deflection, every suspension element's and coupler's
+    /// force, every degree of freedom.
+    Statics {
+        /// Parameters as JSON: the track, v and g (the vehicle is the configuration's).
+        #[arg(long = "params", value_name = "FILE")]
+        file: Option<String>,
+        /// A vehicle configuration (configs/*.json, docs/vehicles.md).
+        #[arg(long = "config", value_name = "CONFIG")]
+        config: Option<String>,
         /// Machine-readable output.
         #[arg(long)]
         json: bool,
@@ -177,23 +193,28 @@ fn read(path: &str) -> Result<String, Failure> {
     std::fs::read_to_string(path).or_else(|e| fail(format!("cannot read {path}: {e}")))
 }
 
+/// A parameter file used with a configuration: the vehicle in one place, the configuration's.
+fn track_only(path: &str, text: &str) -> Result<(), Failure> {
+    let keys: serde_json::Value = serde_json::from_str(text)
+        .or_else(|e| fail(format!("{path}: invalid parameter file: {e}")))?;
+    match ["vehicle", "contact"]
+        .iter()
+        .find(|k| keys.get(**k).is_some())
+    {
+        Some(k) => fail(format!(
+            "{path}: \"{k}\" is given by the configuration with --config; leave only \
+             \"track\", \"v\" and \"g\" here"
+        )),
+        None => Ok(()),
+    }
+}
+
 fn params(arg: &ParamsArg) -> Result<Params, Failure> {
     let mut p = match arg.file.as_deref() {
         Some(path) => {
             let text = read(path)?;
             if arg.config.is_some() {
-                // The vehicle in one place: the configuration's.
-                let keys: serde_json::Value = serde_json::from_str(&text)
-                    .or_else(|e| fail(format!("{path}: invalid parameter file: {e}")))?;
-                if let Some(k) = ["vehicle", "contact"]
-                    .iter()
-                    .find(|k| keys.get(**k).is_some())
-                {
-                    return fail(format!(
-                        "{path}: \"{k}\" is given by the configuration with --config; leave \
-                         only \"track\", \"v\" and \"g\" here"
-                    ));
-                }
+                track_only(path, &text)?;
             }
             Params::from_json(&text).or_else(|e| fail(format!("{path}: {e}")))?
         }
@@ -208,6 +229,70 @@ fn params(arg: &ParamsArg) -> Result<Params, Failure> {
     }
     p.validate_ranges().or_else(|e| fail(e.to_string()))?;
     Ok(p)
+}
+
+fn statics(file: Option<&str>, config: Option<&str>, json: bool) -> Result<(), Failure> {
+    if let Some(path) = file {
+        track_only(path, &read(path)?)?;
+    }
+    let p = params(&ParamsArg {
+        file: file.map(String::from),
+        config: None,
+    })?;
+    let c = match config {
+        Some(path) => {
+            TrainConfig::from_json(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))?
+        }
+        None => TrainConfig::from_json(include_str!("../../../configs/wagon.json"))
+            .or_else(|e| fail(e.to_string()))?,
+    };
+    let train = Train::new(&c);
+    let st = train.statics(&p).or_else(|e| fail(e.to_string()))?;
+    let out = if json {
+        let wheels: Vec<_> = (0..train.wheels.len())
+            .map(|j| {
+                serde_json::json!({"name": train.wheels[j], "x": train.wheel_x[j],
+                    "contact_force": st.contact_force[j], "rail": st.rail[j]})
+            })
+            .collect();
+        let elements: Vec<_> = st
+            .element_force
+            .iter()
+            .map(|(n, f)| serde_json::json!({"name": n, "force": f}))
+            .collect();
+        let dofs: Vec<_> = train
+            .dofs
+            .iter()
+            .zip(&st.q)
+            .map(|(n, q)| serde_json::json!({"name": n, "value": q}))
+            .collect();
+        serde_json::json!({"name": c.name, "wheels": wheels, "elements": elements, "dofs": dofs})
+            .to_string()
+            + "\n"
+    } else {
+        let mut t = format!("static part of {} (z down)\n", c.name);
+        t += &format!(
+            "{:<28} {:>10} {:>16} {:>14}\n",
+            "wheel", "x [m]", "contact F [N]", "rail [mm]"
+        );
+        for j in 0..train.wheels.len() {
+            t += &format!(
+                "{:<28} {:>10.3} {:>16.1} {:>14.4}\n",
+                train.wheels[j],
+                train.wheel_x[j],
+                st.contact_force[j],
+                1e3 * st.rail[j]
+            );
+        }
+        t += &format!("{:<28} {:>16}\n", "element", "force [N]");
+        for (n, f) in &st.element_force {
+            t += &format!("{n:<28} {f:>16.1}\n");
+        }
+        t
+    };
+    std::io::stdout()
+        .write_all(out.as_bytes())
+        .or_else(|e| fail(format!("cannot write: {e}")))
 }
 
 fn modes(arg: &ParamsArg, json: bool) -> Result<(), Failure> {
@@ -446,6 +531,9 @@ fn run(command: Command) -> Result<(), Failure> {
     let entry = |name: &str| trackvehicle::catalogue::find(name).expect("a possible value");
     match command {
         Command::Modes { params, json } => modes(&params, json),
+        Command::Statics { file, config, json } => {
+            statics(file.as_deref(), config.as_deref(), json)
+        }
         Command::Simulate {
             params,
             t_end,

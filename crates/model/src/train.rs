@@ -1,0 +1,259 @@
+//! The general vehicle (issue 10): any configuration of [`crate::config`] assembled into
+//! degrees of freedom, its static part solved on the moving beam.
+//!
+//! **Degrees of freedom** (z positive down, as the paper's): each body's bounce z_b at its mass
+//! centre and, if it pitches, its pitch psi_b; each wheelset's Z_w. A point of a body at train
+//! position X moves by z_b - (X - X_b) psi_b (the paper's z_i = z_0 - L_i psi, L_i forward
+//! positive).
+//!
+//! **Static part** (w = 0; the wagon's eq. (11) generalised). A suspension element or coupler
+//! between the upper end a and the lower end b at X_a, X_b carries S = s (u_a(X_a) - u_b(X_b))
+//! (compression positive); it pushes a up and b down. Each body and wheelset carries its weight
+//! m g down, the drag body the pitch moment h a v^2 (in the sense of psi, as in statics.rs).
+//! Each wheelset stands on its contact, F_j = s_H,j (Z_j - y_j) up, and the rail under wheel j
+//! is y_j = sum_k B(X_j - X_k, 0) F_k (the moving beam's static Green's function, the wheels'
+//! train positions being their moving-frame positions). Unknowns q and F / s_H: one linear
+//! system, solved by LU with partial pivoting.
+
+use nalgebra::{DMatrix, DVector};
+
+use crate::beam::MovingBeam;
+use crate::config::{TrainConfig, VehicleConfig};
+use crate::error::ModelError;
+use crate::params::Params;
+
+/// A vehicle's bodies and wheelsets by name: the bounce dof, the pitch dof if any, the train
+/// position of the mass centre.
+type Points = std::collections::HashMap<String, (usize, Option<usize>, f64)>;
+
+/// One elastic element between two points of the assembled train.
+#[derive(Debug, Clone, PartialEq)]
+struct Element {
+    /// What it is (`coach.secondary1`, `coupler[0]`).
+    name: String,
+    /// (dof, coefficient) of the upper end's displacement, and of the lower end's.
+    upper: Vec<(usize, f64)>,
+    lower: Vec<(usize, f64)>,
+    stiffness: f64,
+}
+
+/// A configuration assembled: its degrees of freedom, masses, elements and wheels.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Train {
+    /// Degree-of-freedom names (`coach.carbody.z`, `coach.carbody.psi`, `coach.wheelset1.Z`).
+    pub dofs: Vec<String>,
+    /// Mass (or pitch inertia) of each degree of freedom.
+    pub inertia: Vec<f64>,
+    /// Weight-bearing mass of each degree of freedom (0 for a pitch).
+    gravity_mass: Vec<f64>,
+    /// The drag moment per v^2 of each degree of freedom (h a on the drag body's pitch).
+    drag: Vec<f64>,
+    elements: Vec<Element>,
+    /// Wheel names (`coach.wheelset1`), front of the train first.
+    pub wheels: Vec<String>,
+    /// Train position of each wheel [m].
+    pub wheel_x: Vec<f64>,
+    /// Dof of each wheel's wheelset.
+    wheel_dof: Vec<usize>,
+    /// Contact stiffness and damping of each wheel.
+    pub contact: Vec<(f64, f64)>,
+}
+
+/// The static state of a train.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainStatics {
+    /// Every degree of freedom, in [`Train::dofs`] order [m or rad].
+    pub q: Vec<f64>,
+    /// Contact force of each wheel [N] (compression positive), front first.
+    pub contact_force: Vec<f64>,
+    /// Rail deflection under each wheel [m].
+    pub rail: Vec<f64>,
+    /// Force of each suspension element and coupler [N] (compression positive), with its name.
+    pub element_force: Vec<(String, f64)>,
+}
+
+impl Train {
+    /// Assembles `config` (validated).
+    pub fn new(config: &TrainConfig) -> Train {
+        let mut t = Train {
+            dofs: Vec::new(),
+            inertia: Vec::new(),
+            gravity_mass: Vec::new(),
+            drag: Vec::new(),
+            elements: Vec::new(),
+            wheels: Vec::new(),
+            wheel_x: Vec::new(),
+            wheel_dof: Vec::new(),
+            contact: Vec::new(),
+        };
+        // Per vehicle: name -> the displacement of its point at train position X, as
+        // (dof, coefficient) pairs.
+        let mut points: Vec<Points> = Vec::new();
+        let mut wheels = Vec::new();
+        for vehicle in &config.vehicles {
+            let mut map = std::collections::HashMap::new();
+            for body in &vehicle.bodies {
+                let z = t.add(
+                    format!("{}.{}.z", vehicle.name, body.name),
+                    body.mass,
+                    body.mass,
+                );
+                let psi = body
+                    .pitch_inertia
+                    .map(|i| t.add(format!("{}.{}.psi", vehicle.name, body.name), i, 0.0));
+                if let (Some(d), Some(p)) = (&vehicle.drag, psi) {
+                    if d.body == body.name {
+                        t.drag[p] = d.h * d.a;
+                    }
+                }
+                map.insert(body.name.clone(), (z, psi, vehicle.position + body.x));
+            }
+            for w in &vehicle.wheelsets {
+                let z = t.add(format!("{}.{}.Z", vehicle.name, w.name), w.mass, w.mass);
+                map.insert(w.name.clone(), (z, None, vehicle.position + w.x));
+                let c = w.contact.or(config.contact).expect("validated: a contact");
+                wheels.push((
+                    vehicle.position + w.x,
+                    format!("{}.{}", vehicle.name, w.name),
+                    z,
+                    (c.s_h, c.k_h),
+                ));
+            }
+            points.push(map);
+        }
+        let at = |map: &Points, name: &str, x: f64| {
+            let (z, psi, xc) = map[name];
+            let mut v = vec![(z, 1.0)];
+            if let Some(p) = psi {
+                v.push((p, -(x - xc)));
+            }
+            v
+        };
+        for (k, vehicle) in config.vehicles.iter().enumerate() {
+            for s in &vehicle.suspensions {
+                let x = vehicle.position + s.x;
+                t.elements.push(Element {
+                    name: format!("{}.{}", vehicle.name, s.name),
+                    upper: at(&points[k], &s.from, x),
+                    lower: at(&points[k], &s.to, x),
+                    stiffness: s.stiffness,
+                });
+            }
+        }
+        let index = |name: &str| config.vehicles.iter().position(|v| v.name == name);
+        for (c, coupler) in config.couplers.iter().enumerate() {
+            let (front, rear) = (
+                index(&coupler.between[0]).expect("validated"),
+                index(&coupler.between[1]).expect("validated"),
+            );
+            let x = |v: &VehicleConfig, k: usize| v.position + coupler.x[k];
+            t.elements.push(Element {
+                name: format!("couplers[{c}]"),
+                upper: at(
+                    &points[front],
+                    &coupler.bodies[0],
+                    x(&config.vehicles[front], 0),
+                ),
+                lower: at(
+                    &points[rear],
+                    &coupler.bodies[1],
+                    x(&config.vehicles[rear], 1),
+                ),
+                stiffness: coupler.stiffness,
+            });
+        }
+        wheels.sort_by(|a, b| b.0.total_cmp(&a.0));
+        for (x, name, dof, contact) in wheels {
+            t.wheel_x.push(x);
+            t.wheels.push(name);
+            t.wheel_dof.push(dof);
+            t.contact.push(contact);
+        }
+        t
+    }
+
+    fn add(&mut self, name: String, inertia: f64, gravity_mass: f64) -> usize {
+        self.dofs.push(name);
+        self.inertia.push(inertia);
+        self.gravity_mass.push(gravity_mass);
+        self.drag.push(0.0);
+        self.dofs.len() - 1
+    }
+
+    /// The vehicle's stiffness matrix (suspension elements and couplers; the contacts apart).
+    pub fn stiffness(&self) -> DMatrix<f64> {
+        let n = self.dofs.len();
+        let mut k = DMatrix::zeros(n, n);
+        for e in &self.elements {
+            // e = u_a - u_b; the element's energy s e^2 / 2.
+            let terms: Vec<(usize, f64)> = e
+                .upper
+                .iter()
+                .copied()
+                .chain(e.lower.iter().map(|&(d, c)| (d, -c)))
+                .collect();
+            for &(i, ci) in &terms {
+                for &(j, cj) in &terms {
+                    k[(i, j)] += e.stiffness * ci * cj;
+                }
+            }
+        }
+        k
+    }
+
+    /// The static state on the beam of `p` (its track, v and g; its vehicle parameters are not
+    /// used).
+    pub fn statics(&self, p: &Params) -> Result<TrainStatics, ModelError> {
+        let beam = MovingBeam::new(p).factor(num_complex::Complex64::new(0.0, 0.0))?;
+        let (n, m) = (self.dofs.len(), self.wheels.len());
+        // Unknowns [q; F / s_H,ref] with s_H,ref the first wheel's stiffness (a balanced matrix:
+        // the contact rows and columns of the size of the suspension's).
+        let s_ref = self.contact[0].0;
+        let mut a = DMatrix::<f64>::zeros(n + m, n + m);
+        let mut b = DVector::<f64>::zeros(n + m);
+        a.view_mut((0, 0), (n, n)).copy_from(&self.stiffness());
+        for i in 0..n {
+            b[i] = self.gravity_mass[i] * p.g + self.drag[i] * p.v * p.v;
+        }
+        for (j, &dof) in self.wheel_dof.iter().enumerate() {
+            // The wheelset: K q + F_j = weight (the contact pushes it up, z is down).
+            a[(dof, n + j)] += s_ref;
+            // The contact: F_j / s_H,j - Z_j + sum_k B(X_j - X_k) F_k = 0.
+            let s_h = self.contact[j].0;
+            a[(n + j, n + j)] += s_ref / s_h;
+            a[(n + j, dof)] -= 1.0;
+            for k in 0..m {
+                let g = beam.green_value(self.wheel_x[j] - self.wheel_x[k]).re;
+                a[(n + j, n + k)] += g * s_ref;
+            }
+        }
+        let x = a.lu().solve(&b).ok_or(ModelError::FitFailed {
+            what: "the train's static equations (singular: a mechanism)",
+        })?;
+        let q: Vec<f64> = x.rows(0, n).iter().copied().collect();
+        let contact_force: Vec<f64> = (0..m).map(|j| x[n + j] * s_ref).collect();
+        let rail = (0..m)
+            .map(|j| {
+                (0..m)
+                    .map(|k| {
+                        beam.green_value(self.wheel_x[j] - self.wheel_x[k]).re * contact_force[k]
+                    })
+                    .sum()
+            })
+            .collect();
+        let element_force = self
+            .elements
+            .iter()
+            .map(|e| {
+                let u = |ends: &[(usize, f64)]| ends.iter().map(|&(d, c)| c * q[d]).sum::<f64>();
+                (e.name.clone(), e.stiffness * (u(&e.upper) - u(&e.lower)))
+            })
+            .collect();
+        Ok(TrainStatics {
+            q,
+            contact_force,
+            rail,
+            element_force,
+        })
+    }
+}
