@@ -404,3 +404,26 @@ fn statics_gives_every_wheel_of_any_configuration() {
         assert!((x - y).abs() < 1e-9 * y, "{x} vs {y}");
     }
 }
+
+/// `modes --rigid-track` for any configuration: the coach's ten modes, its carbody's bounce and
+/// pitch first, the wheelsets on their contacts last; the wagon's without --config.
+#[test]
+fn rigid_track_modes_of_any_configuration() {
+    let coach = format!("{}/configs/coach.json", env!("CARGO_MANIFEST_DIR"));
+    let out = bin()
+        .args(["modes", "--rigid-track", "--json", "--config", &coach])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let modes = v["rigid_track_modes"].as_array().unwrap();
+    assert_eq!(modes.len(), 10);
+    assert_eq!(modes[0]["dominant"], "coach.carbody");
+    assert!(modes[9]["dominant"].as_str().unwrap().contains("wheelset"));
+    let wagon = bin().args(["modes", "--rigid-track"]).output().unwrap();
+    assert!(String::from_utf8_lossy(&wagon.stdout).contains("wagon.carbody"));
+}

@@ -35,6 +35,7 @@ struct Element {
     upper: Vec<(usize, f64)>,
     lower: Vec<(usize, f64)>,
     stiffness: f64,
+    damping: f64,
 }
 
 /// A configuration assembled: its degrees of freedom, masses, elements and wheels.
@@ -57,6 +58,44 @@ pub struct Train {
     wheel_dof: Vec<usize>,
     /// Contact stiffness and damping of each wheel.
     pub contact: Vec<(f64, f64)>,
+}
+
+/// A mode of the vehicle on a rigid track.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RigidMode {
+    /// Complex frequency [1/s] (Im w >= 0).
+    pub w: num_complex::Complex64,
+    /// The body or wheelset holding most of the mode's kinetic energy (`coach.bogie1`).
+    pub dominant: String,
+    /// Its share of the kinetic energy.
+    pub share: f64,
+    /// The mode shape over [`Train::dofs`] (unit length).
+    pub shape: Vec<num_complex::Complex64>,
+}
+
+/// `count` independent null vectors of w^2 M + w C + K (unit length, orthogonal): its right
+/// singular vectors of the smallest singular values.
+fn null_space(
+    m: &DMatrix<f64>,
+    c: &DMatrix<f64>,
+    k: &DMatrix<f64>,
+    w: num_complex::Complex64,
+    count: usize,
+) -> Vec<Vec<num_complex::Complex64>> {
+    use num_complex::Complex64 as C64;
+    let n = m.nrows();
+    let d = DMatrix::<C64>::from_fn(n, n, |i, j| {
+        w * w * m[(i, j)] + w * c[(i, j)] + C64::new(k[(i, j)], 0.0)
+    });
+    let svd = d.svd(false, true);
+    let v_t = svd.v_t.expect("asked for");
+    let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
+    order.sort_by(|a, b| svd.singular_values[*a].total_cmp(&svd.singular_values[*b]));
+    order
+        .into_iter()
+        .take(count)
+        .map(|r| (0..n).map(|j| v_t[(r, j)].conj()).collect())
+        .collect()
 }
 
 /// The static state of a train.
@@ -137,6 +176,7 @@ impl Train {
                     upper: at(&points[k], &s.from, x),
                     lower: at(&points[k], &s.to, x),
                     stiffness: s.stiffness,
+                    damping: s.damping,
                 });
             }
         }
@@ -160,6 +200,7 @@ impl Train {
                     x(&config.vehicles[rear], 1),
                 ),
                 stiffness: coupler.stiffness,
+                damping: coupler.damping,
             });
         }
         wheels.sort_by(|a, b| b.0.total_cmp(&a.0));
@@ -182,10 +223,24 @@ impl Train {
 
     /// The vehicle's stiffness matrix (suspension elements and couplers; the contacts apart).
     pub fn stiffness(&self) -> DMatrix<f64> {
+        self.assemble(|e| e.stiffness)
+    }
+
+    /// The vehicle's damping matrix (suspension elements and couplers; the contacts apart).
+    pub fn damping(&self) -> DMatrix<f64> {
+        self.assemble(|e| e.damping)
+    }
+
+    /// The mass matrix (diagonal: masses and pitch inertias about the mass centres).
+    pub fn mass(&self) -> DMatrix<f64> {
+        DMatrix::from_diagonal(&DVector::from_column_slice(&self.inertia))
+    }
+
+    /// sum over the elements of value(e) times e's influence (e = u_a - u_b; energy v e^2 / 2).
+    fn assemble(&self, value: impl Fn(&Element) -> f64) -> DMatrix<f64> {
         let n = self.dofs.len();
         let mut k = DMatrix::zeros(n, n);
         for e in &self.elements {
-            // e = u_a - u_b; the element's energy s e^2 / 2.
             let terms: Vec<(usize, f64)> = e
                 .upper
                 .iter()
@@ -194,11 +249,82 @@ impl Train {
                 .collect();
             for &(i, ci) in &terms {
                 for &(j, cj) in &terms {
-                    k[(i, j)] += e.stiffness * ci * cj;
+                    k[(i, j)] += value(e) * ci * cj;
                 }
             }
         }
         k
+    }
+
+    /// The vehicle on a rigid track (each wheelset on its contact spring and damper on a rail
+    /// that does not move): every mode, the generalised eigenproblem
+    /// (w^2 M + w C + K) v = 0 of the assembled matrices, as the eigenvalues of its first-order
+    /// form. The limit the flexible track's vehicle modes tend to as the track stiffens
+    /// (issue 10's continuation starts here). Representatives with Im w >= 0, by frequency,
+    /// each with the body (or wheelset) that holds most of its kinetic energy.
+    pub fn rigid_track_modes(&self) -> Vec<RigidMode> {
+        let n = self.dofs.len();
+        let (m, mut c, mut kk) = (self.mass(), self.damping(), self.stiffness());
+        for (j, &d) in self.wheel_dof.iter().enumerate() {
+            kk[(d, d)] += self.contact[j].0;
+            c[(d, d)] += self.contact[j].1;
+        }
+        let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
+        for i in 0..n {
+            a[(i, n + i)] = 1.0;
+            for j in 0..n {
+                a[(n + i, j)] = -kk[(i, j)] / m[(i, i)];
+                a[(n + i, n + j)] = -c[(i, j)] / m[(i, i)];
+            }
+        }
+        let scale = a.norm();
+        let mut eig: Vec<num_complex::Complex64> = a
+            .complex_eigenvalues()
+            .iter()
+            .copied()
+            .filter(|w| w.im >= -1e-12 * scale)
+            .collect();
+        eig.sort_by(|a, b| a.im.total_cmp(&b.im).then(b.re.total_cmp(&a.re)));
+        // Repeated roots (identical bogies' pitch on a rigid track is an exact double root)
+        // share one null space: its members get that space's independent vectors, not one
+        // vector each time.
+        let mut modes: Vec<RigidMode> = Vec::new();
+        let mut k = 0;
+        while k < eig.len() {
+            let mut end = k + 1;
+            while end < eig.len() && (eig[end] - eig[k]).norm() <= 1e-8 * eig[k].norm().max(1.0) {
+                end += 1;
+            }
+            let shapes = null_space(&m, &c, &kk, eig[k], end - k);
+            for (w, shape) in eig[k..end].iter().zip(shapes) {
+                let energy = |d: usize| shape[d].norm_sqr() * m[(d, d)];
+                // The owner of a dof: its name without the last part (`coach.bogie1`).
+                let owner = |d: usize| {
+                    let name = &self.dofs[d];
+                    name[..name.rfind('.').unwrap_or(name.len())].to_string()
+                };
+                let mut by_owner: Vec<(String, f64)> = Vec::new();
+                for d in 0..n {
+                    match by_owner.iter_mut().find(|(o, _)| *o == owner(d)) {
+                        Some((_, e)) => *e += energy(d),
+                        None => by_owner.push((owner(d), energy(d))),
+                    }
+                }
+                let total: f64 = by_owner.iter().map(|(_, e)| e).sum();
+                let (dominant, e) = by_owner
+                    .into_iter()
+                    .max_by(|a, b| a.1.total_cmp(&b.1))
+                    .unwrap_or_default();
+                modes.push(RigidMode {
+                    w: *w,
+                    dominant,
+                    share: e / total,
+                    shape,
+                });
+            }
+            k = end;
+        }
+        modes
     }
 
     /// The static state on the beam of `p` (its track, v and g; its vehicle parameters are not

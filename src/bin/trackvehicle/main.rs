@@ -2,7 +2,7 @@
 //! (clap; `trackvehicle help` and `trackvehicle <command> --help` list every option).
 //!
 //! ```text
-//! trackvehicle modes    [--params FILE] [--config CONFIG] [--json]
+//! trackvehicle modes    [--params FILE] [--config CONFIG] [--json] [--rigid-track]
 //! trackvehicle statics  [--params FILE] [--config CONFIG] [--json]
 //! trackvehicle simulate [--params FILE] [--config CONFIG] --t-end T --dt H [--initial FILE]
 //!                       --csv OUT
@@ -52,6 +52,10 @@ enum Command {
         /// Machine-readable output.
         #[arg(long)]
         json: bool,
+        /// The vehicle's modes on a rigid track (its wheels on their contact springs), for any
+        /// configuration, each with the body that holds most of its kinetic energy.
+        #[arg(long = "rigid-track")]
+        rigid_track: bool,
     },
     /// The static part of any configuration (--config; default the paper's wagon): every
     /// wheel's contact force and rail deflection, every suspension element's and coupler's
@@ -295,6 +299,52 @@ fn statics(file: Option<&str>, config: Option<&str>, json: bool) -> Result<(), F
         .or_else(|e| fail(format!("cannot write: {e}")))
 }
 
+fn rigid_modes(arg: &ParamsArg, json: bool) -> Result<(), Failure> {
+    if let Some(path) = arg.file.as_deref() {
+        if arg.config.is_some() {
+            track_only(path, &read(path)?)?;
+        }
+    }
+    let c = match arg.config.as_deref() {
+        Some(path) => {
+            TrainConfig::from_json(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))?
+        }
+        None => TrainConfig::from_json(include_str!("../../../configs/wagon.json"))
+            .or_else(|e| fail(e.to_string()))?,
+    };
+    let modes = Train::new(&c).rigid_track_modes();
+    let hz = |w: num_complex::Complex64| w.im / (2.0 * std::f64::consts::PI);
+    let ratio = |w: num_complex::Complex64| -w.re / w.norm();
+    let text = if json {
+        let list: Vec<_> = modes
+            .iter()
+            .map(|m| {
+                serde_json::json!({"re": m.w.re, "im": m.w.im, "hz": hz(m.w),
+                    "damping_ratio": ratio(m.w), "dominant": m.dominant, "share": m.share})
+            })
+            .collect();
+        serde_json::json!({"name": c.name, "rigid_track_modes": list}).to_string()
+    } else {
+        let mut t = format!("{}: modes on a rigid track\n", c.name);
+        t += &format!(
+            "{:>10} {:>14} {:>28} {:>8}\n",
+            "f [Hz]", "damping ratio", "dominant", "share"
+        );
+        for m in &modes {
+            t += &format!(
+                "{:>10.3} {:>14.4} {:>28} {:>8.2}\n",
+                hz(m.w),
+                ratio(m.w),
+                m.dominant,
+                m.share
+            );
+        }
+        t
+    };
+    println!("{text}");
+    Ok(())
+}
+
 fn modes(arg: &ParamsArg, json: bool) -> Result<(), Failure> {
     let p = params(arg)?;
     let spectrum = Spectrum::solve(&p).or_else(|e| fail(explain(&p, e).to_string()))?;
@@ -530,7 +580,12 @@ fn frf(
 fn run(command: Command) -> Result<(), Failure> {
     let entry = |name: &str| trackvehicle::catalogue::find(name).expect("a possible value");
     match command {
-        Command::Modes { params, json } => modes(&params, json),
+        Command::Modes {
+            params,
+            json,
+            rigid_track: true,
+        } => rigid_modes(&params, json),
+        Command::Modes { params, json, .. } => modes(&params, json),
         Command::Statics { file, config, json } => {
             statics(file.as_deref(), config.as_deref(), json)
         }

@@ -1,8 +1,10 @@
-//! The general vehicle's static part (crates/model/src/train.rs) against what does not come from
-//! its assembly: the paper's closed form for the wagon (statics.rs, eq. (11)), the statically
-//! determinate load paths of bogie vehicles (equilibrium alone fixes their contact forces,
-//! whatever the track), the whole train's force and moment balance where couplers make it
-//! indeterminate, and widely spaced vehicles, which must not feel each other.
+//! The general vehicle (crates/model/src/train.rs) against what does not come from its
+//! assembly. Static part: the paper's closed form for the wagon (statics.rs, eq. (11)), the
+//! statically determinate load paths of bogie vehicles (equilibrium alone fixes their contact
+//! forces, whatever the track), the whole train's force and moment balance where couplers make
+//! it indeterminate, and widely spaced vehicles, which must not feel each other. Rigid-track
+//! modes: the paper's wagon matrices (system.rs), a two-mass chain by hand, every mode plugged
+//! back into its equation, independent shapes for repeated roots.
 
 use trackvehicle::model::config::TrainConfig;
 use trackvehicle::model::train::Train;
@@ -203,4 +205,120 @@ fn widely_spaced_vehicles_are_the_single_vehicle_twice() {
             close(two.q[k * one.q.len() + d], *q, 1e-12, "displacement");
         }
     }
+}
+
+/// The wagon's rigid-track modes from the general assembly equal those of the paper's wagon
+/// matrices (system.rs, assembled by hand for the paper's four degrees of freedom).
+#[test]
+fn the_wagons_rigid_track_modes_are_the_papers() {
+    let c = config("wagon");
+    let p = c.wagon_params(&Params::default()).expect("a wagon");
+    let general = Train::new(&c).rigid_track_modes();
+    let mut paper: Vec<_> = trackvehicle::model::system::System::new(&p)
+        .rigid_track_eigenvalues()
+        .into_iter()
+        .filter(|w| w.im >= 0.0)
+        .collect();
+    paper.sort_by(|a, b| a.im.total_cmp(&b.im).then(b.re.total_cmp(&a.re)));
+    assert_eq!(general.len(), paper.len());
+    for (g, w) in general.iter().zip(&paper) {
+        assert!((g.w - w).norm() <= 1e-10 * w.norm(), "{} vs {w}", g.w);
+    }
+    // Bounce and pitch of the carbody first (about 1 Hz), the wheelsets' on their contact last.
+    assert!(general[0].dominant == "wagon.carbody" && general[1].dominant == "wagon.carbody");
+    assert!(general[3].dominant.starts_with("wagon.wheelset"));
+}
+
+/// A body on a wheelset on its contact, undamped: the two frequencies of the two-mass chain,
+/// m1 m2 w^4 - (m1 (s + s_H) + m2 s) w^2 + s s_H = 0, worked out by hand.
+#[test]
+fn a_two_mass_chain_has_its_textbook_frequencies() {
+    let text = r#"{"name": "chain", "contact": {"sH": 2.0e8, "kH": 0},
+      "vehicles": [{"name": "v", "bodies": [{"name": "body", "mass": 5000}],
+        "wheelsets": [{"name": "w", "mass": 800, "x": 0}],
+        "suspensions": [{"name": "s", "from": "body", "to": "w", "x": 0, "stiffness": 4e5}]}]}"#;
+    let modes = Train::new(&TrainConfig::from_json(text).expect("valid")).rigid_track_modes();
+    let (m1, m2, s, sh) = (5000.0f64, 800.0, 4e5, 2e8);
+    let (a, b, c) = (m1 * m2, -(m1 * (s + sh) + m2 * s), s * sh);
+    let disc = (b * b - 4.0 * a * c).sqrt();
+    let w2 = [(-b - disc) / (2.0 * a), (-b + disc) / (2.0 * a)];
+    assert_eq!(modes.len(), 2);
+    for (mode, w2) in modes.iter().zip(w2) {
+        assert!(mode.w.re.abs() < 1e-9 * w2.sqrt(), "undamped: {}", mode.w);
+        assert!(
+            (mode.w.im - w2.sqrt()).abs() < 1e-12 * w2.sqrt(),
+            "{} vs {}",
+            mode.w,
+            w2.sqrt()
+        );
+    }
+    assert_eq!(modes[0].dominant, "v.body");
+    assert_eq!(modes[1].dominant, "v.w");
+}
+
+/// Every rigid-track mode of the coach and the four-coach train satisfies its equation
+/// (w^2 M + w C + K) v = 0 to rounding, and there is one per degree of freedom.
+#[test]
+fn rigid_track_modes_satisfy_their_equations() {
+    use num_complex::Complex64 as C64;
+    for name in ["coach", "train4", "freight"] {
+        let train = Train::new(&config(name));
+        let modes = train.rigid_track_modes();
+        assert_eq!(modes.len(), train.dofs.len(), "{name}");
+        let (m, c) = (train.mass(), train.damping());
+        let mut k = train.stiffness();
+        let mut cc = c.clone();
+        for (j, w) in train.wheels.iter().enumerate() {
+            let d = train
+                .dofs
+                .iter()
+                .position(|n| *n == format!("{w}.Z"))
+                .expect("the wheelset's dof");
+            k[(d, d)] += train.contact[j].0;
+            cc[(d, d)] += train.contact[j].1;
+        }
+        for mode in &modes {
+            let w = mode.w;
+            let n = train.dofs.len();
+            let mut worst: f64 = 0.0;
+            for i in 0..n {
+                let r: C64 = (0..n)
+                    .map(|j| (w * w * m[(i, j)] + w * cc[(i, j)] + k[(i, j)]) * mode.shape[j])
+                    .sum();
+                worst = worst.max(r.norm());
+            }
+            let size = w.norm_sqr() * m.norm() + w.norm() * cc.norm() + k.norm();
+            assert!(
+                worst <= 1e-9 * size,
+                "{name}: {w}: residual {worst:e} of {size:e}"
+            );
+        }
+    }
+}
+
+/// Identical bogies give repeated rigid-track roots (their pitch modes are an exact double root
+/// when the secondary suspension acts at the bogie centres): each member of the cluster gets
+/// its own vector of the shared eigenspace, independent of the others (not the same vector
+/// twice), and each satisfies the equation (tested above).
+#[test]
+fn repeated_rigid_track_roots_get_independent_shapes() {
+    use num_complex::Complex64 as C64;
+    let train = Train::new(&config("coach"));
+    let modes = train.rigid_track_modes();
+    let mut clusters = 0;
+    for i in 0..modes.len() {
+        for j in i + 1..modes.len() {
+            if (modes[i].w - modes[j].w).norm() <= 1e-8 * modes[i].w.norm() {
+                clusters += 1;
+                let dot: C64 = modes[i]
+                    .shape
+                    .iter()
+                    .zip(&modes[j].shape)
+                    .map(|(a, b)| a.conj() * b)
+                    .sum();
+                assert!(dot.norm() < 1e-8, "{}: overlap {dot}", modes[i].w);
+            }
+        }
+    }
+    assert!(clusters >= 1, "the bogies' pitch is a double root");
 }
