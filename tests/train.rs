@@ -322,3 +322,31 @@ fn repeated_rigid_track_roots_get_independent_shapes() {
     }
     assert!(clusters >= 1, "the bogies' pitch is a double root");
 }
+
+/// The characteristic matrix of the general assembly is singular exactly at the wagon's complex
+/// frequencies as the paper's formulation finds them (Spectrum::solve: its own 6 x 6 system,
+/// argument-principle count and all), at rest and at 30 and 200 m/s, and regular a little away
+/// from them.
+#[test]
+fn the_general_characteristic_matrix_vanishes_at_the_wagons_frequencies() {
+    use num_complex::Complex64 as C64;
+    let c = config("wagon");
+    let train = Train::new(&c);
+    for v in [0.0, 30.0, 200.0] {
+        let mut p = c.wagon_params(&Params::default()).expect("a wagon");
+        p.v = v;
+        let spectrum = trackvehicle::model::Spectrum::solve(&p).expect("solved");
+        for mode in spectrum.vehicle_modes() {
+            let at = train.singularity(&p, mode.w).expect("evaluated");
+            let off = train
+                .singularity(&p, mode.w * C64::new(1.0 + 1e-3, 1e-3))
+                .expect("evaluated");
+            assert!(at < 1e-11, "v = {v}: {} gives {at:e}", mode.w);
+            assert!(
+                off > 1e3 * at,
+                "v = {v}: {}: {off:e} away against {at:e}",
+                mode.w
+            );
+        }
+    }
+}

@@ -327,6 +327,52 @@ impl Train {
         modes
     }
 
+    /// The characteristic matrix at complex frequency w on the beam of `p` (its track and v):
+    /// unknowns [q; F / s_H,ref], rows the vehicle's equations (w^2 M + w C + K) q + sum_j F_j
+    /// e_j = 0 divided by each dof's inertia, and the contacts F_j / kappa_j - Z_j + sum_k
+    /// B(X_j - X_k, w) F_k = 0 with kappa_j = s_H,j + k_H,j w: the paper's eqs. (1)-(4) for any
+    /// number of bodies and wheels, singular exactly at the complex frequencies of free
+    /// motion. (The dense matrix of everything; the spectrum search for N wheels, with the
+    /// Schur complement onto the contacts, is the next step.)
+    pub fn characteristic_matrix(
+        &self,
+        p: &Params,
+        w: num_complex::Complex64,
+    ) -> Result<DMatrix<num_complex::Complex64>, ModelError> {
+        use num_complex::Complex64 as C64;
+        let beam = MovingBeam::new(p).factor(w)?;
+        let (n, m) = (self.dofs.len(), self.wheels.len());
+        let (mass, c, k) = (self.mass(), self.damping(), self.stiffness());
+        let s_ref = self.contact[0].0;
+        let mut a = DMatrix::<C64>::zeros(n + m, n + m);
+        for i in 0..n {
+            let inv = 1.0 / mass[(i, i)];
+            for j in 0..n {
+                a[(i, j)] = (w * w * mass[(i, j)] + w * c[(i, j)] + k[(i, j)]) * inv;
+            }
+        }
+        for (j, &dof) in self.wheel_dof.iter().enumerate() {
+            a[(dof, n + j)] += s_ref / mass[(dof, dof)];
+            let (s_h, k_h) = self.contact[j];
+            a[(n + j, n + j)] += s_ref / (s_h + k_h * w);
+            a[(n + j, dof)] -= 1.0;
+            for kk in 0..m {
+                a[(n + j, n + kk)] += beam.green_value(self.wheel_x[j] - self.wheel_x[kk]) * s_ref;
+            }
+        }
+        Ok(a)
+    }
+
+    /// How nearly singular the characteristic matrix is at w: its smallest singular value over
+    /// its largest (rounding at a complex frequency of free motion).
+    pub fn singularity(&self, p: &Params, w: num_complex::Complex64) -> Result<f64, ModelError> {
+        let s = self.characteristic_matrix(p, w)?.singular_values();
+        let (lo, hi) = s.iter().fold((f64::INFINITY, 0.0f64), |(lo, hi), x| {
+            (lo.min(*x), hi.max(*x))
+        });
+        Ok(lo / hi)
+    }
+
     /// The static state on the beam of `p` (its track, v and g; its vehicle parameters are not
     /// used).
     pub fn statics(&self, p: &Params) -> Result<TrainStatics, ModelError> {
