@@ -350,3 +350,51 @@ fn the_general_characteristic_matrix_vanishes_at_the_wagons_frequencies() {
         }
     }
 }
+
+/// Every zero of the wagon's characteristic function from the general assembly and the same
+/// search equals the paper's formulation's (Spectrum::solve), at rest, at 30 and at 200 m/s:
+/// the same count, each zero within 1e-9 (relative), the same kinds.
+#[test]
+fn the_wagons_spectrum_from_the_general_assembly_is_the_papers() {
+    let c = config("wagon");
+    let train = Train::new(&c);
+    for v in [0.0, 30.0, 200.0] {
+        let mut p = c.wagon_params(&Params::default()).expect("a wagon");
+        p.v = v;
+        let paper = trackvehicle::model::Spectrum::solve(&p).expect("solved");
+        let general = train.spectrum(&p).expect("solved");
+        assert_eq!(general.count, paper.count, "v = {v}");
+        assert_eq!(general.modes.len(), paper.modes.len(), "v = {v}");
+        for m in &paper.modes {
+            let twin = general
+                .modes
+                .iter()
+                .min_by(|a, b| (a.w - m.w).norm().total_cmp(&(b.w - m.w).norm()))
+                .expect("zeros");
+            assert!(
+                (twin.w - m.w).norm() <= 1e-9 * m.w.norm(),
+                "v = {v}: {} vs {}",
+                twin.w,
+                m.w
+            );
+            assert_eq!(twin.kind, m.kind, "v = {v}: {}", m.w);
+        }
+    }
+}
+
+/// The coach's spectrum is not found yet, and says why instead of returning fewer or merged
+/// zeros: its rigid-track eigenvalues hold a double root (the identical bogies' pitch) and a
+/// cluster of four within 3 mHz (the wheelsets on their contacts), which the continuation from
+/// the rigid track does not start from (docs/vehicles.md).
+#[test]
+fn the_coachs_spectrum_is_refused_saying_why() {
+    let train = Train::new(&config("coach"));
+    let e = train.spectrum(&Params::default()).unwrap_err();
+    let m = e.to_string();
+    assert!(
+        matches!(e, trackvehicle::model::ModelError::TrainSpectrum { .. })
+            && m.contains("20 rigid-track eigenvalues")
+            && m.contains("Near-equal roots"),
+        "{m}"
+    );
+}

@@ -7,11 +7,11 @@ use num_complex::Complex64 as C64;
 use super::beam::Cut;
 use super::error::ModelError;
 use super::spectrum::SearchRegion;
-use super::system::System;
+use super::system::Characteristic;
 use super::tracking::newton_ratio;
 
 /// det M(w) / prod (w - w_j) over known zeros.
-fn deflated(sys: &System, known: &[C64], w: C64) -> Result<C64, ModelError> {
+fn deflated<S: Characteristic>(sys: &S, known: &[C64], w: C64) -> Result<C64, ModelError> {
     let mut d = sys.det(w)?;
     for r in known {
         d /= w - r;
@@ -114,8 +114,8 @@ impl Contour<'_> {
 }
 
 /// Winding number of det M / prod(w - known) along the region boundary: the zeros not yet found.
-pub(crate) fn remaining_in_region(
-    sys: &System,
+pub(crate) fn remaining_in_region<S: Characteristic>(
+    sys: &S,
     region: &SearchRegion,
     cut: &Cut,
     known: &[C64],
@@ -151,8 +151,8 @@ fn winding_in_cell(cell: [f64; 4], contour: &Contour) -> Result<i64, ModelError>
 /// Locates the zeros the count says are missing: recursive subdivision of the upper half of
 /// the region by winding numbers of the deflated function, then Newton from the cell centre.
 /// Returns the new zeros (with their conjugates).
-pub(crate) fn find_missing(
-    sys: &System,
+pub(crate) fn find_missing<S: Characteristic>(
+    sys: &S,
     region: &SearchRegion,
     cut: &Cut,
     known: &[C64],
@@ -232,7 +232,7 @@ pub(crate) fn find_missing(
 }
 
 /// Newton on det M / prod(w - known) from `start`; `None` if it does not converge.
-fn newton_deflated(sys: &System, known: &[C64], start: C64) -> Option<C64> {
+fn newton_deflated<S: Characteristic>(sys: &S, known: &[C64], start: C64) -> Option<C64> {
     let mut w = start;
     for _ in 0..60 {
         let ratio = newton_ratio(sys, w).ok()?;

@@ -32,7 +32,7 @@ use super::beam::Cut;
 use super::counting::{find_missing, remaining_in_region, MAX_SEGMENT};
 use super::error::ModelError;
 use super::params::Params;
-use super::system::{ModeShape, System};
+use super::system::{Characteristic, ModeShape, System};
 use super::tracking::follow_from_rigid_track;
 
 /// Right edge of the search region [1/s] (unstable modes up to this growth rate are found).
@@ -188,55 +188,12 @@ impl Spectrum {
     pub fn solve(params: &Params) -> Result<Spectrum, ModelError> {
         params.validate()?;
         let sys = System::new(params);
-        let cut = sys.beam.cut();
-        let region = SearchRegion::new(&cut);
-        let (vehicle, selection) = match follow_from_rigid_track(&sys, &region) {
-            Ok(v) => (v, VehicleSelection::FromRigidTrack),
-            Err(ModelError::TooFewVehicleModes { detail, .. }) => {
-                (Vec::new(), VehicleSelection::LeastDamped { reason: detail })
-            }
-            Err(e) => return Err(e),
-        };
-        let mut zeros: Vec<(C64, ModeKind)> =
-            vehicle.iter().map(|w| (*w, ModeKind::Vehicle)).collect();
-        // The count is repeated with every new zero deflated; a negative remainder means an
-        // earlier count missed a 2 pi turn, so the contour is sampled four times finer.
-        let mut count = vehicle.len() as i64;
-        let mut max_segment = if vehicle.is_empty() {
-            0.2 * MAX_SEGMENT
-        } else {
-            MAX_SEGMENT
-        };
-        for _round in 0..8 {
-            let known: Vec<C64> = zeros.iter().map(|z| z.0).collect();
-            let remaining = remaining_in_region(&sys, &region, &cut, &known, max_segment)?;
-            count = known.len() as i64 + remaining;
-            if remaining == 0 {
-                break;
-            }
-            if remaining < 0 {
-                if max_segment > MAX_SEGMENT / 64.0 {
-                    max_segment /= 4.0;
-                    continue;
-                }
-                return Err(ModelError::RootCountMismatch {
-                    expected: count,
-                    found: known.len(),
-                });
-            }
-            for w in find_missing(&sys, &region, &cut, &known, remaining)? {
-                zeros.push((w, ModeKind::Track));
-            }
-        }
-        if let VehicleSelection::LeastDamped { reason } = &selection {
-            select_least_damped(&mut zeros, reason)?;
-        }
-        if count != zeros.len() as i64 {
-            return Err(ModelError::RootCountMismatch {
-                expected: count,
-                found: zeros.len(),
-            });
-        }
+        let Zeros {
+            zeros,
+            selection,
+            cut,
+            region,
+        } = find_zeros(&sys)?;
         let mut modes = zeros
             .into_iter()
             .map(|(w, kind)| {
@@ -273,10 +230,84 @@ impl Spectrum {
     }
 }
 
-/// Marks the eight zeros with the largest real part as the vehicle modes; an error if there are
-/// fewer than eight or the eighth and ninth are a conjugate pair (no conjugate-closed choice).
-fn select_least_damped(zeros: &mut [(C64, ModeKind)], reason: &str) -> Result<(), ModelError> {
-    if zeros.len() < 8 {
+/// Every zero of a system in its search region, counted, the vehicle modes marked.
+pub(crate) struct Zeros {
+    pub zeros: Vec<(C64, ModeKind)>,
+    pub selection: VehicleSelection,
+    pub cut: Cut,
+    pub region: SearchRegion,
+}
+
+/// The search of [`Spectrum::solve`] for any system (the paper's wagon, any configuration):
+/// the vehicle modes continued from the rigid track, then every other zero the argument
+/// principle says the region holds, until the count and the zeros found agree.
+pub(crate) fn find_zeros<S: Characteristic>(sys: &S) -> Result<Zeros, ModelError> {
+    let cut = sys.beam().cut();
+    let region = SearchRegion::new(&cut);
+    let vehicle_count = sys.rigid_track_eigenvalues().len();
+    let (vehicle, selection) = match follow_from_rigid_track(sys, &region) {
+        Ok(v) => (v, VehicleSelection::FromRigidTrack),
+        Err(ModelError::TooFewVehicleModes { detail, .. }) => {
+            (Vec::new(), VehicleSelection::LeastDamped { reason: detail })
+        }
+        Err(e) => return Err(e),
+    };
+    let mut zeros: Vec<(C64, ModeKind)> = vehicle.iter().map(|w| (*w, ModeKind::Vehicle)).collect();
+    // The count is repeated with every new zero deflated; a negative remainder means an
+    // earlier count missed a 2 pi turn, so the contour is sampled four times finer.
+    let mut count = vehicle.len() as i64;
+    let mut max_segment = if vehicle.is_empty() {
+        0.2 * MAX_SEGMENT
+    } else {
+        MAX_SEGMENT
+    };
+    for _round in 0..8 {
+        let known: Vec<C64> = zeros.iter().map(|z| z.0).collect();
+        let remaining = remaining_in_region(sys, &region, &cut, &known, max_segment)?;
+        count = known.len() as i64 + remaining;
+        if remaining == 0 {
+            break;
+        }
+        if remaining < 0 {
+            if max_segment > MAX_SEGMENT / 64.0 {
+                max_segment /= 4.0;
+                continue;
+            }
+            return Err(ModelError::RootCountMismatch {
+                expected: count,
+                found: known.len(),
+            });
+        }
+        for w in find_missing(sys, &region, &cut, &known, remaining)? {
+            zeros.push((w, ModeKind::Track));
+        }
+    }
+    if let VehicleSelection::LeastDamped { reason } = &selection {
+        select_least_damped(&mut zeros, vehicle_count, reason)?;
+    }
+    if count != zeros.len() as i64 {
+        return Err(ModelError::RootCountMismatch {
+            expected: count,
+            found: zeros.len(),
+        });
+    }
+    Ok(Zeros {
+        zeros,
+        selection,
+        cut,
+        region,
+    })
+}
+
+/// Marks the `n` zeros with the largest real part as the vehicle modes (eight for the paper's
+/// wagon); an error if there are fewer than n or the n-th and the next are a conjugate pair (no
+/// conjugate-closed choice).
+fn select_least_damped(
+    zeros: &mut [(C64, ModeKind)],
+    n: usize,
+    reason: &str,
+) -> Result<(), ModelError> {
+    if zeros.len() < n {
         return Err(ModelError::TooFewVehicleModes {
             found: zeros.len(),
             detail: format!(
@@ -286,20 +317,20 @@ fn select_least_damped(zeros: &mut [(C64, ModeKind)], reason: &str) -> Result<()
         });
     }
     zeros.sort_by(|a, b| b.0.re.total_cmp(&a.0.re).then(a.0.im.total_cmp(&b.0.im)));
-    if zeros.len() > 8
-        && (zeros[7].0 - zeros[8].0.conj()).norm() < 1e-9 * zeros[7].0.norm()
-        && zeros[7].0.im != 0.0
+    if zeros.len() > n
+        && (zeros[n - 1].0 - zeros[n].0.conj()).norm() < 1e-9 * zeros[n - 1].0.norm()
+        && zeros[n - 1].0.im != 0.0
     {
         return Err(ModelError::TooFewVehicleModes {
-            found: 7,
+            found: n - 1,
             detail: format!(
-                "{reason}; the eighth least damped zero {} has its conjugate ninth",
-                zeros[7].0
+                "{reason}; the least damped zero number {n}, {}, has its conjugate next",
+                zeros[n - 1].0
             ),
         });
     }
     for (k, z) in zeros.iter_mut().enumerate() {
-        z.1 = if k < 8 {
+        z.1 = if k < n {
             ModeKind::Vehicle
         } else {
             ModeKind::Track

@@ -82,6 +82,33 @@ impl WheelGreens {
     }
 }
 
+/// What the spectrum's search (counting.rs, tracking.rs) needs of a coupled system: its
+/// characteristic function, the same system on a track stiffened by 1/epsilon, the eigenvalues
+/// on a rigid track the vehicle modes continue from, and its moving beam (the cut). The paper's
+/// wagon ([`System`]) and any configuration ([`crate::train::TrainSystem`]) are searched by the
+/// same code.
+pub trait Characteristic: Sized {
+    fn det(&self, w: C64) -> Result<C64, ModelError>;
+    fn stiffened(&self, epsilon: f64) -> Self;
+    fn rigid_track_eigenvalues(&self) -> Vec<C64>;
+    fn beam(&self) -> &MovingBeam;
+}
+
+impl Characteristic for System {
+    fn det(&self, w: C64) -> Result<C64, ModelError> {
+        System::det(self, w)
+    }
+    fn stiffened(&self, epsilon: f64) -> System {
+        System::stiffened(self, epsilon)
+    }
+    fn rigid_track_eigenvalues(&self) -> Vec<C64> {
+        System::rigid_track_eigenvalues(self)
+    }
+    fn beam(&self) -> &MovingBeam {
+        &self.beam
+    }
+}
+
 impl System {
     pub fn new(p: &Params) -> System {
         System {

@@ -17,7 +17,7 @@ use super::beam::Cut;
 use super::cmath::sqrt_near;
 use super::error::ModelError;
 use super::spectrum::{SearchRegion, CUT_MARGIN};
-use super::system::System;
+use super::system::Characteristic;
 
 /// Smallest track-stiffness factor epsilon of the continuation, as log10.
 const LOG_EPS_START: f64 = -6.0;
@@ -29,11 +29,11 @@ const PAIR_DISTANCE: f64 = 1e-2;
 /// The Newton ratio det M / det M' (forward difference with relative step 1e-8, far below the
 /// 1e-6 relative spacing of the nearly coincident wheelset modes; its error slows Newton's last
 /// digits only, not the point it converges to).
-pub(crate) fn newton_ratio(sys: &System, w: C64) -> Result<C64, ModelError> {
+pub(crate) fn newton_ratio<S: Characteristic>(sys: &S, w: C64) -> Result<C64, ModelError> {
     newton_ratio_with(sys, w, sys.det(w)?)
 }
 
-fn newton_ratio_with(sys: &System, w: C64, f0: C64) -> Result<C64, ModelError> {
+fn newton_ratio_with<S: Characteristic>(sys: &S, w: C64, f0: C64) -> Result<C64, ModelError> {
     let h = 1e-8 * w.norm().max(1.0);
     let fp = sys.det(w + h)?;
     Ok(f0 * h / (fp - f0))
@@ -44,8 +44,8 @@ fn newton_ratio_with(sys: &System, w: C64, f0: C64) -> Result<C64, ModelError> {
 /// (per `pair`) by the pair method [`pair_step`], every other zero by Newton with Aberth's
 /// repulsion from all the others. A zero that has converged is left alone in later sweeps.
 /// Returns the number of sweeps, or `None` if it did not converge.
-pub(crate) fn correct(
-    sys: &System,
+pub(crate) fn correct<S: Characteristic>(
+    sys: &S,
     roots: &mut [C64],
     pair: &[Option<usize>],
     tol: f64,
@@ -61,8 +61,8 @@ pub(crate) fn correct(
     Ok(None)
 }
 
-fn correction_sweep(
-    sys: &System,
+fn correction_sweep<S: Characteristic>(
+    sys: &S,
     roots: &mut [C64],
     pair: &[Option<usize>],
     tol: f64,
@@ -130,7 +130,7 @@ fn correction_sweep(
 /// midpoint and z1 and both zeros of the interpolating quadratic are the new estimates. Newton
 /// on either zero alone converges only linearly while the estimates are farther apart than the
 /// zeros; the quadratic model sees both.
-fn pair_step(sys: &System, z1: C64, z2: C64) -> Result<(C64, C64), ModelError> {
+fn pair_step<S: Characteristic>(sys: &S, z1: C64, z2: C64) -> Result<(C64, C64), ModelError> {
     let c = 0.5 * (z1 + z2);
     let mut r = 0.5 * (z1 - z2);
     let floor = 1e-7 * c.norm().max(1.0);
@@ -246,8 +246,8 @@ pub(crate) fn step_leaves_sheet(cut: &Cut, from: C64, to: C64) -> bool {
 }
 
 /// Follows the eight rigid-track eigenvalues to the vehicle modes of `sys`.
-pub(crate) fn follow_from_rigid_track(
-    sys: &System,
+pub(crate) fn follow_from_rigid_track<S: Characteristic>(
+    sys: &S,
     region: &SearchRegion,
 ) -> Result<Vec<C64>, ModelError> {
     let start = sys.rigid_track_eigenvalues();
@@ -280,7 +280,7 @@ pub(crate) fn follow_from_rigid_track(
         let sweeps = correct(&stiff, &mut trial, &pair, STEP_TOL, max_sweeps).unwrap_or(None);
         let converged = sweeps.is_some();
         let iterations = sweeps.unwrap_or(max_sweeps);
-        let cut = stiff.beam.cut();
+        let cut = stiff.beam().cut();
         let mut leaves = None;
         let mut accepted = converged;
         if converged && !at_start {

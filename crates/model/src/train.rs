@@ -21,6 +21,7 @@ use crate::beam::MovingBeam;
 use crate::config::{TrainConfig, VehicleConfig};
 use crate::error::ModelError;
 use crate::params::Params;
+use crate::system::Characteristic;
 
 /// A vehicle's bodies and wheelsets by name: the bounce dof, the pitch dof if any, the train
 /// position of the mass centre.
@@ -96,6 +97,69 @@ fn null_space(
         .take(count)
         .map(|r| (0..n).map(|j| v_t[(r, j)].conj()).collect())
         .collect()
+}
+
+/// The right singular vector of `a`'s smallest singular value: its null vector at a zero.
+fn smallest_singular_vector(a: DMatrix<num_complex::Complex64>) -> Vec<num_complex::Complex64> {
+    let n = a.ncols();
+    let svd = a.svd(false, true);
+    let v_t = svd.v_t.expect("asked for");
+    let (r, _) = svd
+        .singular_values
+        .iter()
+        .enumerate()
+        .min_by(|a, b| a.1.total_cmp(b.1))
+        .expect("n > 0");
+    (0..n).map(|j| v_t[(r, j)].conj()).collect()
+}
+
+/// The frequency scale of the characteristic matrix's vehicle rows [1/s].
+const W_REF: f64 = 1000.0;
+
+/// A train on the beam as the spectrum's search sees it.
+#[derive(Debug, Clone)]
+pub struct TrainSystem<'a> {
+    train: &'a Train,
+    beam: MovingBeam,
+}
+
+impl Characteristic for TrainSystem<'_> {
+    fn det(&self, w: num_complex::Complex64) -> Result<num_complex::Complex64, ModelError> {
+        Ok(self.train.matrix_on(&self.beam, w)?.determinant())
+    }
+    fn stiffened(&self, epsilon: f64) -> Self {
+        let mut s = self.clone();
+        s.beam.ei /= epsilon;
+        s.beam.s /= epsilon;
+        s
+    }
+    fn rigid_track_eigenvalues(&self) -> Vec<num_complex::Complex64> {
+        self.train.rigid_track_eigenvalues()
+    }
+    fn beam(&self) -> &MovingBeam {
+        &self.beam
+    }
+}
+
+/// Every zero of a train's characteristic function in the search region.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainSpectrum {
+    pub modes: Vec<TrainMode>,
+    /// The argument principle's count of the zeros in the region (equal to `modes.len()`).
+    pub count: usize,
+    pub critical_velocity: f64,
+    /// Whether the vehicle modes were continued from the rigid track (else: the least damped).
+    pub from_rigid_track: bool,
+}
+
+/// One zero: its complex frequency, whether it is a vehicle or a track mode, and the body or
+/// wheelset holding most of its kinetic energy.
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainMode {
+    pub w: num_complex::Complex64,
+    pub kind: crate::spectrum::ModeKind,
+    pub dominant: String,
+    pub share: f64,
 }
 
 /// The static state of a train.
@@ -269,14 +333,7 @@ impl Train {
             kk[(d, d)] += self.contact[j].0;
             c[(d, d)] += self.contact[j].1;
         }
-        let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
-        for i in 0..n {
-            a[(i, n + i)] = 1.0;
-            for j in 0..n {
-                a[(n + i, j)] = -kk[(i, j)] / m[(i, i)];
-                a[(n + i, n + j)] = -c[(i, j)] / m[(i, i)];
-            }
-        }
+        let a = self.first_order_rigid();
         let scale = a.norm();
         let mut eig: Vec<num_complex::Complex64> = a
             .complex_eigenvalues()
@@ -297,28 +354,12 @@ impl Train {
             }
             let shapes = null_space(&m, &c, &kk, eig[k], end - k);
             for (w, shape) in eig[k..end].iter().zip(shapes) {
-                let energy = |d: usize| shape[d].norm_sqr() * m[(d, d)];
-                // The owner of a dof: its name without the last part (`coach.bogie1`).
-                let owner = |d: usize| {
-                    let name = &self.dofs[d];
-                    name[..name.rfind('.').unwrap_or(name.len())].to_string()
-                };
-                let mut by_owner: Vec<(String, f64)> = Vec::new();
-                for d in 0..n {
-                    match by_owner.iter_mut().find(|(o, _)| *o == owner(d)) {
-                        Some((_, e)) => *e += energy(d),
-                        None => by_owner.push((owner(d), energy(d))),
-                    }
-                }
-                let total: f64 = by_owner.iter().map(|(_, e)| e).sum();
-                let (dominant, e) = by_owner
-                    .into_iter()
-                    .max_by(|a, b| a.1.total_cmp(&b.1))
-                    .unwrap_or_default();
+                let energy: Vec<f64> = (0..n).map(|d| shape[d].norm_sqr() * m[(d, d)]).collect();
+                let (dominant, share) = self.dominant(&energy);
                 modes.push(RigidMode {
                     w: *w,
                     dominant,
-                    share: e / total,
+                    share,
                     shape,
                 });
             }
@@ -339,20 +380,31 @@ impl Train {
         p: &Params,
         w: num_complex::Complex64,
     ) -> Result<DMatrix<num_complex::Complex64>, ModelError> {
+        self.matrix_on(&MovingBeam::new(p), w)
+    }
+
+    fn matrix_on(
+        &self,
+        beam: &MovingBeam,
+        w: num_complex::Complex64,
+    ) -> Result<DMatrix<num_complex::Complex64>, ModelError> {
         use num_complex::Complex64 as C64;
-        let beam = MovingBeam::new(p).factor(w)?;
+        let beam = beam.factor(w)?;
         let (n, m) = (self.dofs.len(), self.wheels.len());
         let (mass, c, k) = (self.mass(), self.damping(), self.stiffness());
         let s_ref = self.contact[0].0;
         let mut a = DMatrix::<C64>::zeros(n + m, n + m);
+        // The vehicle's rows divided by the inertia and by a constant W_REF^2 (entries of order
+        // one over the search region: the determinant of a train's 50 or more rows stays far
+        // from overflow; a constant changes neither its zeros nor its phase).
         for i in 0..n {
-            let inv = 1.0 / mass[(i, i)];
+            let inv = 1.0 / (mass[(i, i)] * W_REF * W_REF);
             for j in 0..n {
                 a[(i, j)] = (w * w * mass[(i, j)] + w * c[(i, j)] + k[(i, j)]) * inv;
             }
         }
         for (j, &dof) in self.wheel_dof.iter().enumerate() {
-            a[(dof, n + j)] += s_ref / mass[(dof, dof)];
+            a[(dof, n + j)] += s_ref / (mass[(dof, dof)] * W_REF * W_REF);
             let (s_h, k_h) = self.contact[j];
             a[(n + j, n + j)] += s_ref / (s_h + k_h * w);
             a[(n + j, dof)] -= 1.0;
@@ -361,6 +413,110 @@ impl Train {
             }
         }
         Ok(a)
+    }
+
+    /// Every eigenvalue of the vehicle on a rigid track (conjugates included): where the
+    /// continuation of the vehicle modes starts.
+    pub fn rigid_track_eigenvalues(&self) -> Vec<num_complex::Complex64> {
+        self.first_order_rigid()
+            .complex_eigenvalues()
+            .iter()
+            .copied()
+            .collect()
+    }
+
+    /// The first-order form [0 I; -M^-1 K, -M^-1 C] of the vehicle on its contacts on a rigid
+    /// rail.
+    fn first_order_rigid(&self) -> DMatrix<f64> {
+        let n = self.dofs.len();
+        let (m, mut c, mut kk) = (self.mass(), self.damping(), self.stiffness());
+        for (j, &d) in self.wheel_dof.iter().enumerate() {
+            kk[(d, d)] += self.contact[j].0;
+            c[(d, d)] += self.contact[j].1;
+        }
+        let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
+        for i in 0..n {
+            a[(i, n + i)] = 1.0;
+            for j in 0..n {
+                a[(n + i, j)] = -kk[(i, j)] / m[(i, i)];
+                a[(n + i, n + j)] = -c[(i, j)] / m[(i, i)];
+            }
+        }
+        a
+    }
+
+    /// Every zero of the characteristic function in the search region of `p`'s track (the
+    /// paper's region and method, spectrum.rs): the vehicle modes continued from the rigid
+    /// track, every other zero found until the argument-principle count and the zeros agree.
+    /// Each with its kind and the body or wheelset holding most of its kinetic energy.
+    pub fn spectrum(&self, p: &Params) -> Result<TrainSpectrum, ModelError> {
+        let sys = TrainSystem {
+            train: self,
+            beam: MovingBeam::new(p),
+        };
+        let z = crate::spectrum::find_zeros(&sys).map_err(|e| match e {
+            ModelError::TooFewVehicleModes { detail, .. } => ModelError::TrainSpectrum {
+                reason: format!(
+                    "the continuation of its {} rigid-track eigenvalues failed ({detail})",
+                    self.rigid_track_eigenvalues().len()
+                ),
+            },
+            e => ModelError::TrainSpectrum {
+                reason: e.to_string(),
+            },
+        })?;
+        let mut modes = z
+            .zeros
+            .into_iter()
+            .map(|(w, kind)| {
+                let a = sys.train.matrix_on(&sys.beam, w)?;
+                let shape = smallest_singular_vector(a);
+                let n = self.dofs.len();
+                let energy: Vec<f64> = (0..n)
+                    .map(|d| shape[d].norm_sqr() * self.inertia[d])
+                    .collect();
+                let (dominant, share) = self.dominant(&energy);
+                Ok(TrainMode {
+                    w,
+                    kind,
+                    dominant,
+                    share,
+                })
+            })
+            .collect::<Result<Vec<_>, ModelError>>()?;
+        modes.sort_by(|a, b| {
+            (a.w.im.abs(), a.w.im, a.w.re)
+                .partial_cmp(&(b.w.im.abs(), b.w.im, b.w.re))
+                .unwrap_or(std::cmp::Ordering::Equal)
+        });
+        Ok(TrainSpectrum {
+            critical_velocity: sys.beam.critical_velocity(),
+            count: modes.len(),
+            modes,
+            from_rigid_track: z.selection == crate::spectrum::VehicleSelection::FromRigidTrack,
+        })
+    }
+
+    /// The body or wheelset (a dof's name without its last part) holding most of `energy`, and
+    /// its share.
+    fn dominant(&self, energy: &[f64]) -> (String, f64) {
+        let owner = |d: usize| {
+            let name = &self.dofs[d];
+            name[..name.rfind('.').unwrap_or(name.len())].to_string()
+        };
+        let mut by_owner: Vec<(String, f64)> = Vec::new();
+        for (d, e) in energy.iter().enumerate() {
+            match by_owner.iter_mut().find(|(o, _)| *o == owner(d)) {
+                Some((_, x)) => *x += e,
+                None => by_owner.push((owner(d), *e)),
+            }
+        }
+        let total: f64 = by_owner.iter().map(|(_, e)| e).sum();
+        let (name, e) = by_owner
+            .into_iter()
+            .max_by(|a, b| a.1.total_cmp(&b.1))
+            .unwrap_or_default();
+        (name, e / total)
     }
 
     /// How nearly singular the characteristic matrix is at w: its smallest singular value over
