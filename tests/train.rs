@@ -8,7 +8,7 @@
 
 use trackvehicle::model::config::TrainConfig;
 use trackvehicle::model::train::Train;
-use trackvehicle::model::{Params, StaticSolution};
+use trackvehicle::model::{ModeKind, Params, StaticSolution};
 
 fn config(name: &str) -> TrainConfig {
     let path = format!("{}/configs/{name}.json", env!("CARGO_MANIFEST_DIR"));
@@ -382,19 +382,110 @@ fn the_wagons_spectrum_from_the_general_assembly_is_the_papers() {
     }
 }
 
-/// The coach's spectrum is not found yet, and says why instead of returning fewer or merged
-/// zeros: its rigid-track eigenvalues hold a double root (the identical bogies' pitch) and a
-/// cluster of four within 3 mHz (the wheelsets on their contacts), which the continuation from
-/// the rigid track does not start from (docs/vehicles.md).
+/// The coach's and the freight wagon's spectra: every zero the argument principle counts in the
+/// region is returned (the count is the number found), each a zero of the characteristic
+/// matrix (smallest singular value below 1e-9 of the largest), conjugate-closed; the identical
+/// bogies' and wheelsets' near-double zeros are found as such (Newton on an eigenvalue of the
+/// matrix, where Newton on the determinant cannot separate them), each member once, the
+/// multiplicity proved by the count.
 #[test]
-fn the_coachs_spectrum_is_refused_saying_why() {
+fn bogie_vehicles_have_every_zero_of_their_region() {
+    for (name, zeros) in [("coach", 24), ("freight", 20)] {
+        let train = Train::new(&config(name));
+        let p = Params::default();
+        let s = train.spectrum(&p).unwrap_or_else(|e| panic!("{name}: {e}"));
+        assert_eq!(s.count, s.modes.len(), "{name}");
+        assert_eq!(s.count, zeros, "{name}");
+        for m in &s.modes {
+            let at = train.singularity(&p, m.w).expect("evaluated");
+            assert!(at < 1e-9, "{name}: {} gives {at:e}", m.w);
+            let conj = s
+                .modes
+                .iter()
+                .filter(|o| (o.w - m.w.conj()).norm() <= 1e-8 * m.w.norm())
+                .count();
+            assert!(conj >= 1, "{name}: {} has no conjugate", m.w);
+        }
+        let vehicle = s
+            .modes
+            .iter()
+            .filter(|m| m.kind == ModeKind::Vehicle)
+            .count();
+        assert_eq!(vehicle, train.rigid_track_eigenvalues().len(), "{name}");
+    }
+}
+
+/// The rigid-track limit: with the rail's bending stiffness and the foundation stiffness 1e4
+/// and 1e6 times the defaults' (B shrinks like their inverse), the coach's zeros approach its
+/// modes on a rigid track (the eigenvalues of the assembled M, C, K on the contact springs,
+/// computed without the beam) like the factor's inverse: within 2e-3 and then 100 times closer.
+#[test]
+fn on_a_stiff_track_the_coachs_modes_tend_to_the_rigid_tracks() {
     let train = Train::new(&config("coach"));
-    let e = train.spectrum(&Params::default()).unwrap_err();
-    let m = e.to_string();
-    assert!(
-        matches!(e, trackvehicle::model::ModelError::TrainSpectrum { .. })
-            && m.contains("20 rigid-track eigenvalues")
-            && m.contains("Near-equal roots"),
-        "{m}"
+    let distance = |factor: f64| {
+        let mut p = Params::default();
+        p.track.young *= factor;
+        p.track.s *= factor;
+        let s = train.spectrum(&p).expect("solved");
+        train
+            .rigid_track_eigenvalues()
+            .iter()
+            .map(|r| {
+                s.modes
+                    .iter()
+                    .map(|m| (m.w - r).norm() / r.norm())
+                    .fold(f64::INFINITY, f64::min)
+            })
+            .fold(0.0, f64::max)
+    };
+    let (d4, d6) = (distance(1e4), distance(1e6));
+    assert!(d4 < 2e-3, "{d4:e}");
+    assert!(d6 < d4 / 50.0, "{d6:e} against {d4:e}");
+}
+
+/// Widely spaced vehicles: two coaches 2 km apart (the rail couples them by e^{-beta 2000}, far
+/// below rounding, except by its waves above the cut-on frequency, which decay slowly along the
+/// rail) have the union of the single coach's spectra: every zero of the single coach more
+/// than 1 1/s right of the cut twice, and no other zero there, the count proving the doubles.
+/// (Zeros hugging the cut, the rail's propagating waves at 500-640 Hz, are the continuum's, not
+/// a vehicle's: the pair has 10 of them where the coach has 4.)
+#[test]
+fn two_distant_coaches_have_the_single_coachs_spectrum_twice() {
+    let p = Params::default();
+    let cut = trackvehicle::model::beam::MovingBeam::new(&p).cut().re_max;
+    let away = |w: num_complex::Complex64| w.re > cut + 1.0;
+    let single = Train::new(&config("coach")).spectrum(&p).expect("solved");
+    let mut pair = config("coach");
+    let mut second = pair.vehicles[0].clone();
+    second.name = "coach2".into();
+    second.position = -2000.0;
+    pair.vehicles.push(second);
+    let both = Train::new(&pair).spectrum(&p).expect("solved");
+    assert_eq!(both.count, both.modes.len());
+    let near = |list: &[trackvehicle::model::train::TrainMode], w: num_complex::Complex64| {
+        list.iter()
+            .filter(|o| (o.w - w).norm() <= 1e-8 * w.norm())
+            .count()
+    };
+    for m in single.modes.iter().filter(|m| away(m.w)) {
+        for o in &both.modes {
+            let d = (o.w - m.w).norm() / m.w.norm();
+            if d < 1e-4 {
+                println!("single {} pair {} rel {d:e}", m.w, o.w);
+            }
+        }
+    }
+    for m in single.modes.iter().filter(|m| away(m.w)) {
+        assert_eq!(
+            near(&both.modes, m.w),
+            2 * near(&single.modes, m.w),
+            "{}",
+            m.w
+        );
+    }
+    let (a, b) = (
+        single.modes.iter().filter(|m| away(m.w)).count(),
+        both.modes.iter().filter(|m| away(m.w)).count(),
     );
+    assert_eq!(b, 2 * a);
 }

@@ -212,7 +212,28 @@ pub(crate) fn find_missing<S: Characteristic>(
                 }
             }
             if size < 1e-3 {
-                break;
+                // A cell this small that still holds n zeros the deflated Newton cannot
+                // separate: a (nearly) multiple zero, n members within 1e-3 of each other.
+                // Where the system can resolve the cluster (Newton on the eigenvalues of its
+                // matrix), its members are taken, their conjugates as well.
+                let cluster = sys.polish_cluster(centre, n as usize).filter(|ws| {
+                    ws.iter()
+                        .all(|w| (w - centre).norm() <= size && region.contains(*w))
+                });
+                match cluster {
+                    Some(ws) => {
+                        for w in ws {
+                            found.push(w);
+                            remaining -= 1;
+                            if w.im.abs() > 1e-9 * w.norm() {
+                                found.push(w.conj());
+                                remaining -= 1;
+                            }
+                        }
+                        continue;
+                    }
+                    None => break,
+                }
             }
         }
         let (xm, ym) = (0.5 * (x0 + x1), 0.5 * (y0 + y1));

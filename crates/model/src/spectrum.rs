@@ -283,7 +283,9 @@ pub(crate) fn find_zeros<S: Characteristic>(sys: &S) -> Result<Zeros, ModelError
         }
     }
     if let VehicleSelection::LeastDamped { reason } = &selection {
-        select_least_damped(&mut zeros, vehicle_count, reason)?;
+        if sys.needs_every_vehicle_mode() || zeros.len() >= vehicle_count {
+            select_least_damped(&mut zeros, vehicle_count, reason)?;
+        }
     }
     if count != zeros.len() as i64 {
         return Err(ModelError::RootCountMismatch {

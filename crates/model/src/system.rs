@@ -92,6 +92,20 @@ pub trait Characteristic: Sized {
     fn stiffened(&self, epsilon: f64) -> Self;
     fn rigid_track_eigenvalues(&self) -> Vec<C64>;
     fn beam(&self) -> &MovingBeam;
+    /// Whether every rigid-track eigenvalue must have its zero in the region (the paper's
+    /// free response needs all eight of the wagon's). A general configuration's may leave it
+    /// (a mode radiating into the rail); its zeros are then all the region holds.
+    fn needs_every_vehicle_mode(&self) -> bool {
+        true
+    }
+    /// The `n` zeros of a cluster near `w` found by Newton on the characteristic matrix's
+    /// eigenvalues rather than on its determinant (the k-th follows the eigenvalue k-th nearest
+    /// zero at `w`): each eigenvalue has a simple zero where the determinant has a (nearly)
+    /// multiple one (identical subsystems coupled only through the rail). None where not
+    /// provided or not converged.
+    fn polish_cluster(&self, _w: C64, _n: usize) -> Option<Vec<C64>> {
+        None
+    }
 }
 
 impl Characteristic for System {

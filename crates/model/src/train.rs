@@ -99,18 +99,22 @@ fn null_space(
         .collect()
 }
 
-/// The right singular vector of `a`'s smallest singular value: its null vector at a zero.
-fn smallest_singular_vector(a: DMatrix<num_complex::Complex64>) -> Vec<num_complex::Complex64> {
+/// The right singular vectors of `a`'s `count` smallest singular values: its null space at a
+/// zero of that multiplicity.
+fn smallest_singular_vectors(
+    a: DMatrix<num_complex::Complex64>,
+    count: usize,
+) -> Vec<Vec<num_complex::Complex64>> {
     let n = a.ncols();
     let svd = a.svd(false, true);
     let v_t = svd.v_t.expect("asked for");
-    let (r, _) = svd
-        .singular_values
-        .iter()
-        .enumerate()
-        .min_by(|a, b| a.1.total_cmp(b.1))
-        .expect("n > 0");
-    (0..n).map(|j| v_t[(r, j)].conj()).collect()
+    let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
+    order.sort_by(|x, y| svd.singular_values[*x].total_cmp(&svd.singular_values[*y]));
+    order
+        .into_iter()
+        .take(count)
+        .map(|r| (0..n).map(|j| v_t[(r, j)].conj()).collect())
+        .collect()
 }
 
 /// The frequency scale of the characteristic matrix's vehicle rows [1/s].
@@ -138,6 +142,52 @@ impl Characteristic for TrainSystem<'_> {
     }
     fn beam(&self) -> &MovingBeam {
         &self.beam
+    }
+    fn needs_every_vehicle_mode(&self) -> bool {
+        false
+    }
+    fn polish_cluster(
+        &self,
+        w: num_complex::Complex64,
+        n: usize,
+    ) -> Option<Vec<num_complex::Complex64>> {
+        use num_complex::Complex64 as C64;
+        // The method of successive linear problems: about a point c, T(c + d) ~ T(c) + d T'(c),
+        // so the zeros near c are c - lambda for the eigenvalues lambda of T'(c)^-1 T(c) nearest
+        // zero. From the cell's centre: the n nearest give the cluster's members (distinct
+        // where the linearisation separates them); each is then refined by the same step about
+        // itself, keeping the eigenvalue nearest zero (quadratic convergence to the nearest
+        // zero, a simple zero of that eigenvalue even where the determinant's is multiple).
+        let offsets = |c: C64| -> Option<Vec<C64>> {
+            let t = self.train.matrix_on(&self.beam, c).ok()?;
+            let h = 1e-7 * c.norm().max(1.0);
+            let t_h = self.train.matrix_on(&self.beam, c + h).ok()?;
+            let dt = (t_h - &t) / C64::new(h, 0.0);
+            let m = dt.lu().solve(&t)?;
+            let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 0)?;
+            let mut l: Vec<C64> = schur.eigenvalues()?.iter().copied().collect();
+            l.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+            Some(l)
+        };
+        let mut starts = offsets(w)?;
+        starts.truncate(n);
+        starts
+            .into_iter()
+            .map(|l| {
+                let mut z = w - l;
+                for _ in 0..30 {
+                    let step = *offsets(z)?.first()?;
+                    if !(step.re.is_finite() && step.im.is_finite()) {
+                        return None;
+                    }
+                    z -= step;
+                    if step.norm() <= 1e-12 * z.norm().max(1.0) {
+                        return Some(z);
+                    }
+                }
+                None
+            })
+            .collect()
     }
 }
 
@@ -465,25 +515,38 @@ impl Train {
                 reason: e.to_string(),
             },
         })?;
-        let mut modes = z
-            .zeros
-            .into_iter()
-            .map(|(w, kind)| {
-                let a = sys.train.matrix_on(&sys.beam, w)?;
-                let shape = smallest_singular_vector(a);
-                let n = self.dofs.len();
+        let n = self.dofs.len();
+        let mut zeros = z.zeros;
+        zeros.sort_by(|a, b| a.0.im.total_cmp(&b.0.im).then(a.0.re.total_cmp(&b.0.re)));
+        // Repeated zeros (identical subsystems coupled only through the rail) share one null
+        // space: its members get its independent vectors.
+        let mut modes = Vec::with_capacity(zeros.len());
+        let mut k = 0;
+        while k < zeros.len() {
+            let mut end = k + 1;
+            while end < zeros.len()
+                && (zeros[end].0 - zeros[k].0).norm() <= 1e-8 * zeros[k].0.norm().max(1.0)
+            {
+                end += 1;
+            }
+            let a = self.matrix_on(&sys.beam, zeros[k].0)?;
+            for ((w, kind), shape) in zeros[k..end]
+                .iter()
+                .zip(smallest_singular_vectors(a, end - k))
+            {
                 let energy: Vec<f64> = (0..n)
                     .map(|d| shape[d].norm_sqr() * self.inertia[d])
                     .collect();
                 let (dominant, share) = self.dominant(&energy);
-                Ok(TrainMode {
-                    w,
-                    kind,
+                modes.push(TrainMode {
+                    w: *w,
+                    kind: *kind,
                     dominant,
                     share,
-                })
-            })
-            .collect::<Result<Vec<_>, ModelError>>()?;
+                });
+            }
+            k = end;
+        }
         modes.sort_by(|a, b| {
             (a.w.im.abs(), a.w.im, a.w.re)
                 .partial_cmp(&(b.w.im.abs(), b.w.im, b.w.re))
