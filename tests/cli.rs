@@ -341,8 +341,15 @@ fn config_gives_the_wagon_and_refuses_what_cannot_be_solved_yet() {
     };
     let coach = format!("{repo}/configs/coach.json");
     refused(
-        &["modes", "--config", &coach],
+        &[
+            "simulate", "--config", &coach, "--t-end", "0.1", "--dt", "0.01", "--csv", &a,
+        ],
         &["coach.json", "3 bodies and 4 wheelsets", "issue 10"],
+    );
+    let train4 = format!("{repo}/configs/train4.json");
+    refused(
+        &["modes", "--config", &train4],
+        &["more than two vehicles", "statics"],
     );
     let twice = temp("twice.json", r#"{"vehicle": {"m": 1e4}}"#);
     refused(
@@ -426,4 +433,37 @@ fn rigid_track_modes_of_any_configuration() {
     assert!(modes[9]["dominant"].as_str().unwrap().contains("wheelset"));
     let wagon = bin().args(["modes", "--rigid-track"]).output().unwrap();
     assert!(String::from_utf8_lossy(&wagon.stdout).contains("wagon.carbody"));
+}
+
+/// `modes --config` for a bogie vehicle: every zero of the search region (the count equals the
+/// list), the kind and the body that dominates each, the static part per wheel.
+#[test]
+fn modes_of_a_bogie_coach() {
+    let coach = format!("{}/configs/coach.json", env!("CARGO_MANIFEST_DIR"));
+    let out = bin()
+        .args(["modes", "--json", "--config", &coach])
+        .output()
+        .unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let f = v["frequencies"].as_array().unwrap();
+    assert_eq!(v["count"].as_u64().unwrap() as usize, f.len());
+    assert_eq!(f.len(), 24);
+    let vehicle = f.iter().filter(|m| m["kind"] == "vehicle").count();
+    assert_eq!(vehicle, 20);
+    let lowest = f
+        .iter()
+        .min_by(|a, b| {
+            a["hz"]
+                .as_f64()
+                .unwrap()
+                .total_cmp(&b["hz"].as_f64().unwrap())
+        })
+        .unwrap();
+    assert_eq!(lowest["dominant"], "coach.carbody");
+    assert_eq!(v["static"]["contact_force"].as_array().unwrap().len(), 4);
 }

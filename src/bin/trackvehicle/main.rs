@@ -346,6 +346,13 @@ fn rigid_modes(arg: &ParamsArg, json: bool) -> Result<(), Failure> {
 }
 
 fn modes(arg: &ParamsArg, json: bool) -> Result<(), Failure> {
+    // A configuration of another shape than the paper's wagon: the general vehicle.
+    if let Some(path) = arg.config.as_deref() {
+        let c = TrainConfig::from_json(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))?;
+        if c.wagon_params(&Params::default()).is_err() {
+            return general_modes(arg, &c, json);
+        }
+    }
     let p = params(arg)?;
     let spectrum = Spectrum::solve(&p).or_else(|e| fail(explain(&p, e).to_string()))?;
     let statics = StaticSolution::new(&p).or_else(|e| fail(e.to_string()))?;
@@ -353,6 +360,93 @@ fn modes(arg: &ParamsArg, json: bool) -> Result<(), Failure> {
         modes_json(&spectrum, &statics)
     } else {
         modes_text(&p, &spectrum, &statics)
+    };
+    println!("{text}");
+    Ok(())
+}
+
+/// `modes` for any configuration (train.rs): every zero of the region with its kind and the
+/// body holding most of its kinetic energy, the static part per wheel and element; the JSON
+/// keys of the wagon's where they exist.
+fn general_modes(arg: &ParamsArg, c: &TrainConfig, json: bool) -> Result<(), Failure> {
+    if let Some(path) = arg.file.as_deref() {
+        track_only(path, &read(path)?)?;
+    }
+    let p = params(&ParamsArg {
+        file: arg.file.clone(),
+        config: None,
+    })?;
+    if c.vehicles.len() > 2 {
+        // (Measured: the four-coach train's count meets a zero at the cut's branch point after
+        // 8.6 s; refused at once instead.)
+        return fail(format!(
+            "{}: the spectrum of trains of more than two vehicles is not available yet (the \
+             argument principle's count meets the cut's branch point; docs/vehicles.md); \
+             `trackvehicle statics --config` and `modes --rigid-track` work for it",
+            c.name
+        ));
+    }
+    let train = Train::new(c);
+    let spectrum = train.spectrum(&p).or_else(|e| fail(e.to_string()))?;
+    let statics = train.statics(&p).or_else(|e| fail(e.to_string()))?;
+    let hz = |w: num_complex::Complex64| w.im.abs() / (2.0 * std::f64::consts::PI);
+    let ratio = |w: num_complex::Complex64| -w.re / w.norm();
+    let rule = if spectrum.from_rigid_track {
+        "continued from the rigid track".to_string()
+    } else {
+        format!(
+            "the {} least damped (the continuation from the rigid track does not start from \
+             near-equal roots)",
+            train.rigid_track_eigenvalues().len()
+        )
+    };
+    let text = if json {
+        let frequencies: Vec<_> = spectrum
+            .modes
+            .iter()
+            .map(|m| {
+                serde_json::json!({"re": m.w.re, "im": m.w.im, "hz": hz(m.w),
+                    "damping_ratio": ratio(m.w), "kind": m.kind.as_str(),
+                    "dominant": m.dominant, "share": m.share})
+            })
+            .collect();
+        let value = serde_json::json!({
+            "name": c.name,
+            "critical_velocity": spectrum.critical_velocity,
+            "count": spectrum.count,
+            "unstable": spectrum.modes.iter().any(|m| m.w.re > 0.0),
+            "vehicle_mode_rule": rule,
+            "frequencies": frequencies,
+            "static": {
+                "wheels": train.wheels,
+                "contact_force": statics.contact_force,
+                "rail_deflection": statics.rail,
+                "elements": statics.element_force.iter().map(|(n, f)| serde_json::json!({"name": n, "force": f})).collect::<Vec<_>>(),
+                "dofs": train.dofs.iter().zip(&statics.q).map(|(n, q)| serde_json::json!({"name": n, "value": q})).collect::<Vec<_>>(),
+            },
+        });
+        serde_json::to_string_pretty(&value).unwrap_or_default()
+    } else {
+        let mut t = format!(
+            "{}: {} zeros in the search region (the argument principle's count); vehicle modes: {rule}\n",
+            c.name, spectrum.count
+        );
+        t += &format!(
+            "{:>10} {:>12} {:>14} {:>8} {:>28} {:>6}\n",
+            "f [Hz]", "Re w [1/s]", "damping ratio", "kind", "dominant", "share"
+        );
+        for m in spectrum.modes.iter().filter(|m| m.w.im >= 0.0) {
+            t += &format!(
+                "{:>10.4} {:>12.4} {:>14.4} {:>8} {:>28} {:>6.2}\n",
+                hz(m.w),
+                m.w.re,
+                ratio(m.w),
+                m.kind.as_str(),
+                m.dominant,
+                m.share
+            );
+        }
+        t
     };
     println!("{text}");
     Ok(())
