@@ -59,6 +59,10 @@ pub struct Train {
     wheel_dof: Vec<usize>,
     /// Contact stiffness and damping of each wheel.
     pub contact: Vec<(f64, f64)>,
+    /// The assembled stiffness and damping matrices (built once: every evaluation of the
+    /// characteristic matrix uses them).
+    k_matrix: DMatrix<f64>,
+    c_matrix: DMatrix<f64>,
 }
 
 /// A mode of the vehicle on a rigid track.
@@ -238,6 +242,8 @@ impl Train {
             wheel_x: Vec::new(),
             wheel_dof: Vec::new(),
             contact: Vec::new(),
+            k_matrix: DMatrix::zeros(0, 0),
+            c_matrix: DMatrix::zeros(0, 0),
         };
         // Per vehicle: name -> the displacement of its point at train position X, as
         // (dof, coefficient) pairs.
@@ -324,6 +330,8 @@ impl Train {
             t.wheel_dof.push(dof);
             t.contact.push(contact);
         }
+        t.k_matrix = t.assemble(|e| e.stiffness);
+        t.c_matrix = t.assemble(|e| e.damping);
         t
     }
 
@@ -337,12 +345,12 @@ impl Train {
 
     /// The vehicle's stiffness matrix (suspension elements and couplers; the contacts apart).
     pub fn stiffness(&self) -> DMatrix<f64> {
-        self.assemble(|e| e.stiffness)
+        self.k_matrix.clone()
     }
 
     /// The vehicle's damping matrix (suspension elements and couplers; the contacts apart).
     pub fn damping(&self) -> DMatrix<f64> {
-        self.assemble(|e| e.damping)
+        self.c_matrix.clone()
     }
 
     /// The mass matrix (diagonal: masses and pitch inertias about the mass centres).
@@ -441,20 +449,21 @@ impl Train {
         use num_complex::Complex64 as C64;
         let beam = beam.factor(w)?;
         let (n, m) = (self.dofs.len(), self.wheels.len());
-        let (mass, c, k) = (self.mass(), self.damping(), self.stiffness());
+        let (mass, c, k) = (&self.inertia, &self.c_matrix, &self.k_matrix);
         let s_ref = self.contact[0].0;
         let mut a = DMatrix::<C64>::zeros(n + m, n + m);
         // The vehicle's rows divided by the inertia and by a constant W_REF^2 (entries of order
         // one over the search region: the determinant of a train's 50 or more rows stays far
         // from overflow; a constant changes neither its zeros nor its phase).
         for i in 0..n {
-            let inv = 1.0 / (mass[(i, i)] * W_REF * W_REF);
+            let inv = 1.0 / (mass[i] * W_REF * W_REF);
             for j in 0..n {
-                a[(i, j)] = (w * w * mass[(i, j)] + w * c[(i, j)] + k[(i, j)]) * inv;
+                a[(i, j)] = (w * c[(i, j)] + k[(i, j)]) * inv;
             }
+            a[(i, i)] += w * w * mass[i] * inv;
         }
         for (j, &dof) in self.wheel_dof.iter().enumerate() {
-            a[(dof, n + j)] += s_ref / (mass[(dof, dof)] * W_REF * W_REF);
+            a[(dof, n + j)] += s_ref / (mass[dof] * W_REF * W_REF);
             let (s_h, k_h) = self.contact[j];
             a[(n + j, n + j)] += s_ref / (s_h + k_h * w);
             a[(n + j, dof)] -= 1.0;
