@@ -129,17 +129,30 @@ const W_REF: f64 = 1000.0;
 pub struct TrainSystem<'a> {
     train: &'a Train,
     beam: MovingBeam,
+    /// The determinant's values by frequency: the search counts along the same boundary in
+    /// every round and bisects at the same midpoints, so most samples recur.
+    cache: std::cell::RefCell<std::collections::HashMap<(u64, u64), num_complex::Complex64>>,
 }
 
 impl Characteristic for TrainSystem<'_> {
     fn det(&self, w: num_complex::Complex64) -> Result<num_complex::Complex64, ModelError> {
-        Ok(self.train.matrix_on(&self.beam, w)?.determinant())
+        let key = (w.re.to_bits(), w.im.to_bits());
+        if let Some(d) = self.cache.borrow().get(&key) {
+            return Ok(*d);
+        }
+        let d = self.train.matrix_on(&self.beam, w)?.determinant();
+        self.cache.borrow_mut().insert(key, d);
+        Ok(d)
     }
     fn stiffened(&self, epsilon: f64) -> Self {
-        let mut s = self.clone();
-        s.beam.ei /= epsilon;
-        s.beam.s /= epsilon;
-        s
+        let mut beam = self.beam;
+        beam.ei /= epsilon;
+        beam.s /= epsilon;
+        TrainSystem {
+            train: self.train,
+            beam,
+            cache: Default::default(),
+        }
     }
     fn rigid_track_eigenvalues(&self) -> Vec<num_complex::Complex64> {
         self.train.rigid_track_eigenvalues()
@@ -512,6 +525,7 @@ impl Train {
         let sys = TrainSystem {
             train: self,
             beam: MovingBeam::new(p),
+            cache: Default::default(),
         };
         let z = crate::spectrum::find_zeros(&sys).map_err(|e| match e {
             ModelError::TooFewVehicleModes { detail, .. } => ModelError::TrainSpectrum {
