@@ -8,6 +8,22 @@ fn bin() -> Command {
     Command::new(env!("CARGO_BIN_EXE_trackvehicle"))
 }
 
+/// A shipped configuration's path.
+fn shipped(name: &str) -> String {
+    format!("{}/configs/{name}.json", env!("CARGO_MANIFEST_DIR"))
+}
+
+/// The JSON a successful command prints.
+fn json(args: &[&str]) -> serde_json::Value {
+    let out = bin().args(args).output().unwrap();
+    assert!(
+        out.status.success(),
+        "{args:?}: {}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    serde_json::from_slice(&out.stdout).unwrap()
+}
+
 fn temp(name: &str, text: &str) -> std::path::PathBuf {
     let dir = std::env::temp_dir().join(format!("trackvehicle-cli-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
@@ -380,17 +396,7 @@ fn config_gives_the_wagon_and_refuses_what_cannot_be_solved_yet() {
 /// wagon's by default equals `modes --json`'s static contact forces.
 #[test]
 fn statics_gives_every_wheel_of_any_configuration() {
-    let coach = format!("{}/configs/coach.json", env!("CARGO_MANIFEST_DIR"));
-    let out = bin()
-        .args(["statics", "--json", "--config", &coach])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json(&["statics", "--json", "--config", &shipped("coach")]);
     let wheels = v["wheels"].as_array().unwrap();
     assert_eq!(wheels.len(), 4);
     let expected = 9.81 * (32000.0 / 4.0 + 2615.0 / 2.0 + 1813.0);
@@ -399,10 +405,7 @@ fn statics_gives_every_wheel_of_any_configuration() {
         assert!((f - expected).abs() < 1e-9 * expected, "{w}");
     }
     assert_eq!(v["elements"].as_array().unwrap().len(), 6);
-    let wagon = bin().args(["statics", "--json"]).output().unwrap();
-    let modes = bin().args(["modes", "--json"]).output().unwrap();
-    let a: serde_json::Value = serde_json::from_slice(&wagon.stdout).unwrap();
-    let b: serde_json::Value = serde_json::from_slice(&modes.stdout).unwrap();
+    let (a, b) = (json(&["statics", "--json"]), json(&["modes", "--json"]));
     for i in 0..2 {
         let (x, y) = (
             a["wheels"][i]["contact_force"].as_f64().unwrap(),
@@ -416,17 +419,13 @@ fn statics_gives_every_wheel_of_any_configuration() {
 /// pitch first, the wheelsets on their contacts last; the wagon's without --config.
 #[test]
 fn rigid_track_modes_of_any_configuration() {
-    let coach = format!("{}/configs/coach.json", env!("CARGO_MANIFEST_DIR"));
-    let out = bin()
-        .args(["modes", "--rigid-track", "--json", "--config", &coach])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json(&[
+        "modes",
+        "--rigid-track",
+        "--json",
+        "--config",
+        &shipped("coach"),
+    ]);
     let modes = v["rigid_track_modes"].as_array().unwrap();
     assert_eq!(modes.len(), 10);
     assert_eq!(modes[0]["dominant"], "coach.carbody");
@@ -439,17 +438,7 @@ fn rigid_track_modes_of_any_configuration() {
 /// list), the kind and the body that dominates each, the static part per wheel.
 #[test]
 fn modes_of_a_bogie_coach() {
-    let coach = format!("{}/configs/coach.json", env!("CARGO_MANIFEST_DIR"));
-    let out = bin()
-        .args(["modes", "--json", "--config", &coach])
-        .output()
-        .unwrap();
-    assert!(
-        out.status.success(),
-        "{}",
-        String::from_utf8_lossy(&out.stderr)
-    );
-    let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
+    let v = json(&["modes", "--json", "--config", &shipped("coach")]);
     let f = v["frequencies"].as_array().unwrap();
     assert_eq!(v["count"].as_u64().unwrap() as usize, f.len());
     assert_eq!(f.len(), 24);

@@ -242,6 +242,21 @@ fn outputs_read_in_initialization_mode_follow_an_input_set_there() {
     }
 }
 
+/// TrackVehicle's Real outputs and their accessors.
+#[allow(clippy::type_complexity)]
+fn real_outputs_of_the_table() -> (
+    Vec<&'static Variable<<TrackVehicle as FmuModel>::Access>>,
+    Vec<<TrackVehicle as FmuModel>::Access>,
+) {
+    let outputs: Vec<_> = TrackVehicle::table()
+        .rows()
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.ty == ScalarType::Real)
+        .collect();
+    let accesses = outputs.iter().map(|v| v.access).collect();
+    (outputs, accesses)
+}
+
 /// fmi2GetDirectionalDerivative in Initialization Mode: the derivative of every output at the
 /// release with respect to each input equals the change of the output read there when the input
 /// is set (linear in the inputs: one difference is exact to rounding). It used the stepping
@@ -250,11 +265,7 @@ fn outputs_read_in_initialization_mode_follow_an_input_set_there() {
 #[test]
 fn directional_derivatives_in_initialization_mode_are_those_of_the_release() {
     let rows = TrackVehicle::table().rows();
-    let outputs: Vec<&Variable<_>> = rows
-        .iter()
-        .filter(|v| v.causality == Causality::Output && v.ty == ScalarType::Real)
-        .collect();
-    let accesses: Vec<_> = outputs.iter().map(|v| v.access).collect();
+    let (outputs, accesses) = real_outputs_of_the_table();
     for input in rows.iter().filter(|v| v.causality == Causality::Input) {
         let mut m = TrackVehicle::new();
         let base = real_outputs(&mut m, INIT);
@@ -294,11 +305,7 @@ fn directional_derivatives_in_initialization_mode_are_those_of_the_release() {
 #[test]
 fn directional_derivatives_by_parameters_in_initialization_mode() {
     let rows = TrackVehicle::table().rows();
-    let outputs: Vec<&Variable<_>> = rows
-        .iter()
-        .filter(|v| v.causality == Causality::Output && v.ty == ScalarType::Real)
-        .collect();
-    let accesses: Vec<_> = outputs.iter().map(|v| v.access).collect();
+    let (outputs, accesses) = real_outputs_of_the_table();
     // A release from offsets, so that velocities and accelerations move with the parameters.
     let start = |m: &mut TrackVehicle| {
         for (name, x) in [

@@ -165,7 +165,7 @@ fn a_coupled_train_is_in_equilibrium_as_a_whole() {
         .sum();
     close(sum, weight, 1e-12, "vertical balance");
     close(arm, moment, 1e-12, "moment balance");
-    // The couplers carry load: the determinate distribution no longer holds exactly.
+    // Each coupler is an element of the assembly, its force reported.
     let couplers: Vec<f64> = st
         .element_force
         .iter()
@@ -173,6 +173,7 @@ fn a_coupled_train_is_in_equilibrium_as_a_whole() {
         .map(|(_, f)| *f)
         .collect();
     assert_eq!(couplers.len(), 3);
+    assert!(couplers.iter().all(|f| f.is_finite()));
 }
 
 /// Two coaches 2 km apart do not feel each other through the rail: each one's contact forces,

@@ -182,6 +182,18 @@ fn within(path: &str, x: f64, range: (f64, f64), unit: &str) -> Result<(), Confi
     }
 }
 
+/// Checks that a position along a vehicle `x` is within [`REACH`] of its reference point.
+fn within_reach(path: impl Into<String>, x: f64) -> Result<(), ConfigError> {
+    if x.is_finite() && x.abs() <= REACH {
+        Ok(())
+    } else {
+        error(
+            path,
+            format!("{x:e} m: must be within {REACH} m of the vehicle's reference point"),
+        )
+    }
+}
+
 fn check_contact(path: &str, c: &ContactConfig) -> Result<(), ConfigError> {
     let ranges = Params::ranges();
     let names = Params::names();
@@ -288,12 +300,7 @@ impl TrainConfig {
                     ),
                 );
             }
-            if !(c.x[k].is_finite() && c.x[k].abs() <= REACH) {
-                return error(
-                    format!("{at}.x[{k}]"),
-                    format!("must be within {REACH} m of the vehicle's reference point"),
-                );
-            }
+            within_reach(format!("{at}.x[{k}]"), c.x[k])?;
         }
         within(&format!("{at}.stiffness"), c.stiffness, STIFFNESS, "N/m")?;
         within(&format!("{at}.damping"), c.damping, DAMPING, "N s/m")
@@ -413,12 +420,7 @@ impl VehicleConfig {
             if let Some(i) = body.pitch_inertia {
                 within(&format!("{p}.pitch_inertia"), i, INERTIA, "kg m2")?;
             }
-            if !(body.x.is_finite() && body.x.abs() <= REACH) {
-                return error(
-                    format!("{p}.x"),
-                    format!("must be within {REACH} m of the vehicle's reference point"),
-                );
-            }
+            within_reach(format!("{p}.x"), body.x)?;
         }
         for (w, wheelset) in self.wheelsets.iter().enumerate() {
             let p = format!("{at}.wheelsets[{w}]");
@@ -429,12 +431,7 @@ impl VehicleConfig {
                 );
             }
             within(&format!("{p}.mass"), wheelset.mass, MASS, "kg")?;
-            if !(wheelset.x.is_finite() && wheelset.x.abs() <= REACH) {
-                return error(
-                    format!("{p}.x"),
-                    format!("must be within {REACH} m of the vehicle's reference point"),
-                );
-            }
+            within_reach(format!("{p}.x"), wheelset.x)?;
             match &wheelset.contact {
                 Some(c) => check_contact(&format!("{p}.contact"), c)?,
                 None if !train_contact => {
@@ -483,12 +480,7 @@ impl VehicleConfig {
             if susp.from == susp.to {
                 return error(format!("{p}.to"), "a suspension joins two different bodies");
             }
-            if !(susp.x.is_finite() && susp.x.abs() <= REACH) {
-                return error(
-                    format!("{p}.x"),
-                    format!("must be within {REACH} m of the vehicle's reference point"),
-                );
-            }
+            within_reach(format!("{p}.x"), susp.x)?;
             within(&format!("{p}.stiffness"), susp.stiffness, STIFFNESS, "N/m")?;
             within(&format!("{p}.damping"), susp.damping, DAMPING, "N s/m")?;
             held.entry(&susp.from).or_default().push(susp.x);

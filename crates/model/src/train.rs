@@ -78,8 +78,7 @@ pub struct RigidMode {
     pub shape: Vec<num_complex::Complex64>,
 }
 
-/// `count` independent null vectors of w^2 M + w C + K (unit length, orthogonal): its right
-/// singular vectors of the smallest singular values.
+/// `count` independent null vectors of w^2 M + w C + K (unit length, orthogonal).
 fn null_space(
     m: &DMatrix<f64>,
     c: &DMatrix<f64>,
@@ -87,20 +86,25 @@ fn null_space(
     w: num_complex::Complex64,
     count: usize,
 ) -> Vec<Vec<num_complex::Complex64>> {
-    use num_complex::Complex64 as C64;
     let n = m.nrows();
-    let d = DMatrix::<C64>::from_fn(n, n, |i, j| {
-        w * w * m[(i, j)] + w * c[(i, j)] + C64::new(k[(i, j)], 0.0)
-    });
-    let svd = d.svd(false, true);
-    let v_t = svd.v_t.expect("asked for");
-    let mut order: Vec<usize> = (0..svd.singular_values.len()).collect();
-    order.sort_by(|a, b| svd.singular_values[*a].total_cmp(&svd.singular_values[*b]));
-    order
-        .into_iter()
-        .take(count)
-        .map(|r| (0..n).map(|j| v_t[(r, j)].conj()).collect())
-        .collect()
+    let d = DMatrix::from_fn(n, n, |i, j| w * w * m[(i, j)] + w * c[(i, j)] + k[(i, j)]);
+    smallest_singular_vectors(d, count)
+}
+
+/// The index ranges of runs of (nearly) equal values in `ws` (sorted so that equal ones are
+/// neighbours): a repeated zero's members share one null space.
+fn repeated(ws: &[num_complex::Complex64]) -> Vec<std::ops::Range<usize>> {
+    let mut runs = Vec::new();
+    let mut k = 0;
+    while k < ws.len() {
+        let mut end = k + 1;
+        while end < ws.len() && (ws[end] - ws[k]).norm() <= 1e-8 * ws[k].norm().max(1.0) {
+            end += 1;
+        }
+        runs.push(k..end);
+        k = end;
+    }
+    runs
 }
 
 /// The right singular vectors of `a`'s `count` smallest singular values: its null space at a
@@ -398,12 +402,7 @@ impl Train {
     /// (issue 10's continuation starts here). Representatives with Im w >= 0, by frequency,
     /// each with the body (or wheelset) that holds most of its kinetic energy.
     pub fn rigid_track_modes(&self) -> Vec<RigidMode> {
-        let n = self.dofs.len();
-        let (m, mut c, mut kk) = (self.mass(), self.damping(), self.stiffness());
-        for (j, &d) in self.wheel_dof.iter().enumerate() {
-            kk[(d, d)] += self.contact[j].0;
-            c[(d, d)] += self.contact[j].1;
-        }
+        let (m, c, k) = self.on_rigid_rail();
         let a = self.first_order_rigid();
         let scale = a.norm();
         let mut eig: Vec<num_complex::Complex64> = a
@@ -417,16 +416,10 @@ impl Train {
         // share one null space: its members get that space's independent vectors, not one
         // vector each time.
         let mut modes: Vec<RigidMode> = Vec::new();
-        let mut k = 0;
-        while k < eig.len() {
-            let mut end = k + 1;
-            while end < eig.len() && (eig[end] - eig[k]).norm() <= 1e-8 * eig[k].norm().max(1.0) {
-                end += 1;
-            }
-            let shapes = null_space(&m, &c, &kk, eig[k], end - k);
-            for (w, shape) in eig[k..end].iter().zip(shapes) {
-                let energy: Vec<f64> = (0..n).map(|d| shape[d].norm_sqr() * m[(d, d)]).collect();
-                let (dominant, share) = self.dominant(&energy);
+        for run in repeated(&eig) {
+            let shapes = null_space(&m, &c, &k, eig[run.start], run.len());
+            for (w, shape) in eig[run].iter().zip(shapes) {
+                let (dominant, share) = self.dominant(&shape);
                 modes.push(RigidMode {
                     w: *w,
                     dominant,
@@ -434,9 +427,19 @@ impl Train {
                     shape,
                 });
             }
-            k = end;
         }
         modes
+    }
+
+    /// Mass, damping and stiffness with each wheelset on its contact spring and damper on a rail
+    /// that does not move.
+    fn on_rigid_rail(&self) -> (DMatrix<f64>, DMatrix<f64>, DMatrix<f64>) {
+        let (m, mut c, mut k) = (self.mass(), self.damping(), self.stiffness());
+        for (j, &d) in self.wheel_dof.iter().enumerate() {
+            k[(d, d)] += self.contact[j].0;
+            c[(d, d)] += self.contact[j].1;
+        }
+        (m, c, k)
     }
 
     /// The characteristic matrix at complex frequency w on the beam of `p` (its track and v):
@@ -501,11 +504,7 @@ impl Train {
     /// rail.
     fn first_order_rigid(&self) -> DMatrix<f64> {
         let n = self.dofs.len();
-        let (m, mut c, mut kk) = (self.mass(), self.damping(), self.stiffness());
-        for (j, &d) in self.wheel_dof.iter().enumerate() {
-            kk[(d, d)] += self.contact[j].0;
-            c[(d, d)] += self.contact[j].1;
-        }
+        let (m, c, kk) = self.on_rigid_rail();
         let mut a = DMatrix::<f64>::zeros(2 * n, 2 * n);
         for i in 0..n {
             a[(i, n + i)] = 1.0;
@@ -538,29 +537,17 @@ impl Train {
                 reason: e.to_string(),
             },
         })?;
-        let n = self.dofs.len();
         let mut zeros = z.zeros;
         zeros.sort_by(|a, b| a.0.im.total_cmp(&b.0.im).then(a.0.re.total_cmp(&b.0.re)));
         // Repeated zeros (identical subsystems coupled only through the rail) share one null
         // space: its members get its independent vectors.
         let mut modes = Vec::with_capacity(zeros.len());
-        let mut k = 0;
-        while k < zeros.len() {
-            let mut end = k + 1;
-            while end < zeros.len()
-                && (zeros[end].0 - zeros[k].0).norm() <= 1e-8 * zeros[k].0.norm().max(1.0)
-            {
-                end += 1;
-            }
-            let a = self.matrix_on(&sys.beam, zeros[k].0)?;
-            for ((w, kind), shape) in zeros[k..end]
-                .iter()
-                .zip(smallest_singular_vectors(a, end - k))
-            {
-                let energy: Vec<f64> = (0..n)
-                    .map(|d| shape[d].norm_sqr() * self.inertia[d])
-                    .collect();
-                let (dominant, share) = self.dominant(&energy);
+        let ws: Vec<_> = zeros.iter().map(|z| z.0).collect();
+        for run in repeated(&ws) {
+            let a = self.matrix_on(&sys.beam, ws[run.start])?;
+            let shapes = smallest_singular_vectors(a, run.len());
+            for ((w, kind), shape) in zeros[run].iter().zip(shapes) {
+                let (dominant, share) = self.dominant(&shape);
                 modes.push(TrainMode {
                     w: *w,
                     kind: *kind,
@@ -568,7 +555,6 @@ impl Train {
                     share,
                 });
             }
-            k = end;
         }
         modes.sort_by(|a, b| {
             (a.w.im.abs(), a.w.im, a.w.re)
@@ -583,9 +569,15 @@ impl Train {
         })
     }
 
-    /// The body or wheelset (a dof's name without its last part) holding most of `energy`, and
-    /// its share.
-    fn dominant(&self, energy: &[f64]) -> (String, f64) {
+    /// The body or wheelset (a dof's name without its last part) holding most of the kinetic
+    /// energy of `shape` (its first entries over the dofs), and its share.
+    fn dominant(&self, shape: &[num_complex::Complex64]) -> (String, f64) {
+        let energy: Vec<f64> = self
+            .inertia
+            .iter()
+            .zip(shape)
+            .map(|(m, v)| m * v.norm_sqr())
+            .collect();
         let owner = |d: usize| {
             let name = &self.dofs[d];
             name[..name.rfind('.').unwrap_or(name.len())].to_string()

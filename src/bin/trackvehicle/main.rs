@@ -61,12 +61,8 @@ enum Command {
     /// wheel's contact force and rail deflection, every suspension element's and coupler's
     /// force, every degree of freedom.
     Statics {
-        /// Parameters as JSON: the track, v and g (the vehicle is the configuration's).
-        #[arg(long = "params", value_name = "FILE")]
-        file: Option<String>,
-        /// A vehicle configuration (configs/*.json, docs/vehicles.md).
-        #[arg(long = "config", value_name = "CONFIG")]
-        config: Option<String>,
+        #[command(flatten)]
+        params: ParamsArg,
         /// Machine-readable output.
         #[arg(long)]
         json: bool,
@@ -153,7 +149,8 @@ struct ParamsArg {
     #[arg(long = "params", value_name = "FILE")]
     file: Option<String>,
     /// A vehicle configuration (configs/*.json, docs/vehicles.md): the vehicle and contact,
-    /// the track, v and g from --params or the defaults. Today only the paper's wagon solves.
+    /// the track, v and g from --params or the defaults (simulate and frf: the paper's wagon's
+    /// shape only so far).
     #[arg(long = "config", value_name = "CONFIG")]
     config: Option<String>,
 }
@@ -213,6 +210,29 @@ fn track_only(path: &str, text: &str) -> Result<(), Failure> {
     }
 }
 
+/// The configuration at `path`, or the shipped paper's wagon.
+fn configuration(path: Option<&str>) -> Result<TrainConfig, Failure> {
+    match path {
+        Some(path) => {
+            TrainConfig::from_json(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))
+        }
+        None => TrainConfig::from_json(include_str!("../../../configs/wagon.json"))
+            .or_else(|e| fail(e.to_string())),
+    }
+}
+
+/// The track, v and g of --params (or the defaults) for a configuration's vehicle: the file
+/// may not give a vehicle of its own.
+fn track_params(arg: &ParamsArg) -> Result<Params, Failure> {
+    if let Some(path) = arg.file.as_deref() {
+        track_only(path, &read(path)?)?;
+    }
+    params(&ParamsArg {
+        file: arg.file.clone(),
+        config: None,
+    })
+}
+
 fn params(arg: &ParamsArg) -> Result<Params, Failure> {
     let mut p = match arg.file.as_deref() {
         Some(path) => {
@@ -225,9 +245,7 @@ fn params(arg: &ParamsArg) -> Result<Params, Failure> {
         None => Params::default(),
     };
     if let Some(path) = arg.config.as_deref() {
-        let config =
-            TrainConfig::from_json(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))?;
-        p = config
+        p = configuration(Some(path))?
             .wagon_params(&p)
             .or_else(|e| fail(format!("{path}: {}", e.message)))?;
     }
@@ -235,21 +253,9 @@ fn params(arg: &ParamsArg) -> Result<Params, Failure> {
     Ok(p)
 }
 
-fn statics(file: Option<&str>, config: Option<&str>, json: bool) -> Result<(), Failure> {
-    if let Some(path) = file {
-        track_only(path, &read(path)?)?;
-    }
-    let p = params(&ParamsArg {
-        file: file.map(String::from),
-        config: None,
-    })?;
-    let c = match config {
-        Some(path) => {
-            TrainConfig::from_json(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))?
-        }
-        None => TrainConfig::from_json(include_str!("../../../configs/wagon.json"))
-            .or_else(|e| fail(e.to_string()))?,
-    };
+fn statics(arg: &ParamsArg, json: bool) -> Result<(), Failure> {
+    let p = track_params(arg)?;
+    let c = configuration(arg.config.as_deref())?;
     let train = Train::new(&c);
     let st = train.statics(&p).or_else(|e| fail(e.to_string()))?;
     let out = if json {
@@ -300,18 +306,8 @@ fn statics(file: Option<&str>, config: Option<&str>, json: bool) -> Result<(), F
 }
 
 fn rigid_modes(arg: &ParamsArg, json: bool) -> Result<(), Failure> {
-    if let Some(path) = arg.file.as_deref() {
-        if arg.config.is_some() {
-            track_only(path, &read(path)?)?;
-        }
-    }
-    let c = match arg.config.as_deref() {
-        Some(path) => {
-            TrainConfig::from_json(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))?
-        }
-        None => TrainConfig::from_json(include_str!("../../../configs/wagon.json"))
-            .or_else(|e| fail(e.to_string()))?,
-    };
+    track_params(arg)?;
+    let c = configuration(arg.config.as_deref())?;
     let modes = Train::new(&c).rigid_track_modes();
     let hz = |w: num_complex::Complex64| w.im / (2.0 * std::f64::consts::PI);
     let ratio = |w: num_complex::Complex64| -w.re / w.norm();
@@ -347,8 +343,8 @@ fn rigid_modes(arg: &ParamsArg, json: bool) -> Result<(), Failure> {
 
 fn modes(arg: &ParamsArg, json: bool) -> Result<(), Failure> {
     // A configuration of another shape than the paper's wagon: the general vehicle.
-    if let Some(path) = arg.config.as_deref() {
-        let c = TrainConfig::from_json(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))?;
+    if arg.config.is_some() {
+        let c = configuration(arg.config.as_deref())?;
         if c.wagon_params(&Params::default()).is_err() {
             return general_modes(arg, &c, json);
         }
@@ -369,13 +365,7 @@ fn modes(arg: &ParamsArg, json: bool) -> Result<(), Failure> {
 /// body holding most of its kinetic energy, the static part per wheel and element; the JSON
 /// keys of the wagon's where they exist.
 fn general_modes(arg: &ParamsArg, c: &TrainConfig, json: bool) -> Result<(), Failure> {
-    if let Some(path) = arg.file.as_deref() {
-        track_only(path, &read(path)?)?;
-    }
-    let p = params(&ParamsArg {
-        file: arg.file.clone(),
-        config: None,
-    })?;
+    let p = track_params(arg)?;
     if c.vehicles.len() > 2 {
         // (Measured: the four-coach train's count meets a zero at the cut's branch point after
         // 8.6 s; refused at once instead.)
@@ -680,9 +670,7 @@ fn run(command: Command) -> Result<(), Failure> {
             rigid_track: true,
         } => rigid_modes(&params, json),
         Command::Modes { params, json, .. } => modes(&params, json),
-        Command::Statics { file, config, json } => {
-            statics(file.as_deref(), config.as_deref(), json)
-        }
+        Command::Statics { params, json } => statics(&params, json),
         Command::Simulate {
             params,
             t_end,
