@@ -455,4 +455,10 @@ fn modes_of_a_bogie_coach() {
         .unwrap();
     assert_eq!(lowest["dominant"], "coach.carbody");
     assert_eq!(v["static"]["contact_force"].as_array().unwrap().len(), 4);
+    assert_eq!(v["static"]["wheelset"].as_array().unwrap().len(), 4);
+    // The layout of the wagon's `modes --json`: every top-level key it has.
+    let wagon = json(&["modes", "--json"]);
+    for key in wagon.as_object().unwrap().keys() {
+        assert!(v.get(key).is_some(), "{key}");
+    }
 }

@@ -56,7 +56,7 @@ pub struct Train {
     /// Train position of each wheel [m].
     pub wheel_x: Vec<f64>,
     /// Dof of each wheel's wheelset.
-    wheel_dof: Vec<usize>,
+    pub wheel_dof: Vec<usize>,
     /// Contact stiffness and damping of each wheel.
     pub contact: Vec<(f64, f64)>,
     /// The assembled stiffness and damping matrices (built once: every evaluation of the
@@ -221,6 +221,8 @@ pub struct TrainSpectrum {
     pub critical_velocity: f64,
     /// Whether the vehicle modes were continued from the rigid track (else: the least damped).
     pub from_rigid_track: bool,
+    /// The region searched and counted.
+    pub region: crate::spectrum::SearchRegion,
 }
 
 /// One zero: its complex frequency, whether it is a vehicle or a track mode, and the body or
@@ -566,6 +568,7 @@ impl Train {
             count: modes.len(),
             modes,
             from_rigid_track: z.selection == crate::spectrum::VehicleSelection::FromRigidTrack,
+            region: z.region,
         })
     }
 

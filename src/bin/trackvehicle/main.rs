@@ -29,6 +29,7 @@ use trackvehicle::model::diagnosis::explain;
 use trackvehicle::model::forced::exact::ExactModel;
 use trackvehicle::model::forced::realization::PROBE;
 use trackvehicle::model::forced::{ForcedResponse, Input};
+use trackvehicle::model::spectrum::SearchRegion;
 use trackvehicle::model::train::Train;
 use trackvehicle::model::{
     Channel, FreeResponse, InitialOffsets, Params, Spectrum, StaticSolution, VehicleSelection,
@@ -406,11 +407,13 @@ fn general_modes(arg: &ParamsArg, c: &TrainConfig, json: bool) -> Result<(), Fai
             "count": spectrum.count,
             "unstable": spectrum.modes.iter().any(|m| m.w.re > 0.0),
             "vehicle_mode_rule": rule,
+            "search_region": region_json(&spectrum.region),
             "frequencies": frequencies,
             "static": {
                 "wheels": train.wheels,
                 "contact_force": statics.contact_force,
                 "rail_deflection": statics.rail,
+                "wheelset": train.wheel_dof.iter().map(|d| statics.q[*d]).collect::<Vec<_>>(),
                 "elements": statics.element_force.iter().map(|(n, f)| serde_json::json!({"name": n, "force": f})).collect::<Vec<_>>(),
                 "dofs": train.dofs.iter().zip(&statics.q).map(|(n, q)| serde_json::json!({"name": n, "value": q})).collect::<Vec<_>>(),
             },
@@ -442,6 +445,17 @@ fn general_modes(arg: &ParamsArg, c: &TrainConfig, json: bool) -> Result<(), Fai
     Ok(())
 }
 
+/// The search region as `modes --json` writes it.
+fn region_json(region: &SearchRegion) -> serde_json::Value {
+    serde_json::json!({
+        "re_min": region.channel.map_or(region.re_left, |c| c.re_left),
+        "re_cut_side": region.re_left,
+        "re_max": region.re_right,
+        "im_max": region.im_max,
+        "channel_half_height": region.channel.map(|c| c.half_height),
+    })
+}
+
 fn modes_json(spectrum: &Spectrum, statics: &StaticSolution) -> String {
     let frequencies: Vec<_> = spectrum
         .modes
@@ -460,19 +474,12 @@ fn modes_json(spectrum: &Spectrum, statics: &StaticSolution) -> String {
         VehicleSelection::FromRigidTrack => "continued from the rigid track".to_string(),
         VehicleSelection::LeastDamped { reason } => format!("eight least damped ({reason})"),
     };
-    let region = &spectrum.region;
     let value = serde_json::json!({
         "critical_velocity": spectrum.critical_velocity,
         "count": spectrum.count,
         "unstable": spectrum.is_unstable(),
         "vehicle_mode_rule": selection,
-        "search_region": {
-            "re_min": region.channel.map_or(region.re_left, |c| c.re_left),
-            "re_cut_side": region.re_left,
-            "re_max": region.re_right,
-            "im_max": region.im_max,
-            "channel_half_height": region.channel.map(|c| c.half_height),
-        },
+        "search_region": region_json(&spectrum.region),
         "frequencies": frequencies,
         "static": {
             "contact_force": statics.contact_force,
