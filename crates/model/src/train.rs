@@ -372,6 +372,16 @@ impl Train {
         self.c_matrix.clone()
     }
 
+    /// The static load on each degree of freedom under `p`'s g and v [N or N m]: each body's and
+    /// wheelset's weight m g (z positive down) and the drag body's pitch moment h a v^2.
+    pub fn load(&self, p: &Params) -> Vec<f64> {
+        self.gravity_mass
+            .iter()
+            .zip(&self.drag)
+            .map(|(m, d)| m * p.g + d * p.v * p.v)
+            .collect()
+    }
+
     /// The mass matrix (diagonal: masses and pitch inertias about the mass centres).
     pub fn mass(&self) -> DMatrix<f64> {
         DMatrix::from_diagonal(&DVector::from_column_slice(&self.inertia))
@@ -621,9 +631,7 @@ impl Train {
         let mut a = DMatrix::<f64>::zeros(n + m, n + m);
         let mut b = DVector::<f64>::zeros(n + m);
         a.view_mut((0, 0), (n, n)).copy_from(&self.stiffness());
-        for i in 0..n {
-            b[i] = self.gravity_mass[i] * p.g + self.drag[i] * p.v * p.v;
-        }
+        b.rows_mut(0, n).copy_from_slice(&self.load(p));
         for (j, &dof) in self.wheel_dof.iter().enumerate() {
             // The wheelset: K q + F_j = weight (the contact pushes it up, z is down).
             a[(dof, n + j)] += s_ref;
