@@ -47,12 +47,14 @@ pub enum ModelError {
     TooFewVehicleModes { found: usize, detail: String },
     /// The spectrum of a general configuration (train.rs) was not found.
     #[error(
-        "the complex frequencies of this configuration were not found: {reason}. Near-equal \
-         roots (identical bogies, the wheelsets on their contacts) defeat the continuation from \
-         the rigid track today; the spectrum of configurations other than the paper's wagon is \
-         issue 10's next step (docs/vehicles.md)"
+        "the complex frequencies of this configuration were not found: {reason}. Trains of more \
+         than two vehicles (clusters of near-equal roots beside the continuous spectrum) are not \
+         solved yet (docs/vehicles.md)"
     )]
     TrainSpectrum { reason: String },
+    /// The free response of a general configuration cannot be formed.
+    #[error("the free response of this configuration cannot be formed: {reason}")]
+    TrainResponse { reason: String },
     /// Root polishing did not converge.
     #[error("Newton iteration for a complex frequency did not converge near w = {w}")]
     NoConvergence { w: Complex64 },

@@ -198,12 +198,76 @@ const MAX_MODES: usize = 8;
 /// simulated time for the slowest mode of the defaults).
 pub const NEGLIGIBLE_AMPLITUDE: f64 = 1e-250;
 
+/// The step factors e^{w_r h} of a modal state and the cache they are kept in (the wagon's
+/// [`ModalState`] and the general vehicle's state share it).
+pub(crate) struct StepFactors<'a> {
+    /// The step size the factors are for.
+    pub cache_h: &'a mut Option<f64>,
+    pub cache: &'a mut [DdComplex],
+    /// The factors of the last step size computed in full: a step size within a few ulps of it
+    /// (a master that forms h = t_{n+1} - t_n) is corrected from it by a short series.
+    pub base_h: &'a mut Option<f64>,
+    pub base: &'a mut [DdComplex],
+}
+
+impl StepFactors<'_> {
+    /// Makes `cache` hold e^{w_r h} in double-double (refuses h that is not finite and positive).
+    pub fn prepare(&mut self, w: &[C64], h: f64) -> Result<(), ModelError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Err(ModelError::InvalidStep { h });
+        }
+        if *self.cache_h == Some(h) {
+            return Ok(());
+        }
+        let w_max = w.iter().map(|w| w.norm()).fold(0.0, f64::max);
+        match *self.base_h {
+            Some(h0) if w_max * (h - h0).abs() < 1e-9 => {
+                for r in 0..w.len() {
+                    self.cache[r] = self.base[r] * exp_complex_small(w[r], h - h0);
+                }
+            }
+            _ => {
+                for r in 0..w.len() {
+                    self.cache[r] = exp_complex(w[r], h);
+                }
+                self.base.copy_from_slice(self.cache);
+                *self.base_h = Some(h);
+            }
+        }
+        *self.cache_h = Some(h);
+        Ok(())
+    }
+}
+
+/// Refuses a step whose result could leave the floating-point range (a growing mode over a long
+/// time): |q e^{w h}| <= 2 max|parts of q| max|parts of e^{w h}|, checked before anything
+/// changes. `t_after` is the time the step would reach (for the message).
+pub(crate) fn refuse_overflow(
+    q64: &[C64],
+    factors: &[DdComplex],
+    w: &[C64],
+    t_after: f64,
+) -> Result<(), ModelError> {
+    let big = |z: C64| z.re.abs().max(z.im.abs());
+    for r in 0..q64.len() {
+        let size = big(q64[r]) * big(factors[r].to_c64());
+        let representable = size < 1e300; // false for NaN too
+        if !representable && q64[r] != C64::new(0.0, 0.0) {
+            return Err(ModelError::Overflow {
+                t: t_after,
+                growth: w[r].re,
+            });
+        }
+    }
+    Ok(())
+}
+
 /// q_r <- q_r e^{w_r h} in double-double for the modes whose amplitude is not zero (exactly
 /// zero: norm_sqr would underflow for amplitudes below 1e-154); a negligible result becomes
 /// zero. Compiled also with the fused multiply-add that the error-free products use (without
 /// it each is a library call); the products are exact either way, so the bits are the same.
 #[multiversion::multiversion(targets("x86_64+avx2+avx+fma"))]
-fn advance_modes(q: &mut [DdComplex], q64: &mut [C64], factor: &[DdComplex]) {
+pub(crate) fn advance_modes(q: &mut [DdComplex], q64: &mut [C64], factor: &[DdComplex]) {
     let zero = C64::new(0.0, 0.0);
     for ((q, q64), e) in q.iter_mut().zip(q64.iter_mut()).zip(factor) {
         if *q64 != zero {
@@ -330,44 +394,20 @@ impl ModalState {
     /// formed for it; the state itself is not changed (so that a step of several parts can be
     /// checked before any part is committed).
     pub fn check_step(&mut self, h: f64) -> Result<(), ModelError> {
-        if !(h.is_finite() && h > 0.0) {
-            return Err(ModelError::InvalidStep { h });
-        }
-        if self.cache_h != Some(h) {
-            let w_max = self.w[..self.n]
-                .iter()
-                .map(|w| w.norm())
-                .fold(0.0, f64::max);
-            match self.base_h {
-                Some(h0) if w_max * (h - h0).abs() < 1e-9 => {
-                    for r in 0..self.n {
-                        self.cache[r] = self.base[r] * exp_complex_small(self.w[r], h - h0);
-                    }
-                }
-                _ => {
-                    for r in 0..self.n {
-                        self.cache[r] = exp_complex(self.w[r], h);
-                    }
-                    self.base = self.cache;
-                    self.base_h = Some(h);
-                }
-            }
-            self.cache_h = Some(h);
-        }
-        for r in 0..self.n {
-            // |q e^{w h}| <= 2 max|parts of q| max|parts of e^{w h}|: refuse before anything
-            // changes when that could leave the floating-point range.
-            let big = |z: C64| z.re.abs().max(z.im.abs());
-            let size = big(self.q64[r]) * big(self.cache[r].to_c64());
-            let representable = size < 1e300; // false for NaN too
-            if !representable && self.q64[r] != C64::new(0.0, 0.0) {
-                return Err(ModelError::Overflow {
-                    t: self.time() + h,
-                    growth: self.w[r].re,
-                });
-            }
-        }
-        Ok(())
+        let n = self.n;
+        let mut factors = StepFactors {
+            cache_h: &mut self.cache_h,
+            cache: &mut self.cache[..n],
+            base_h: &mut self.base_h,
+            base: &mut self.base[..n],
+        };
+        factors.prepare(&self.w[..n], h)?;
+        refuse_overflow(
+            &self.q64[..n],
+            &self.cache[..n],
+            &self.w[..n],
+            self.time() + h,
+        )
     }
 
     /// The exact content of the state: the time since release and the amplitudes, as

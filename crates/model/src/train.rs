@@ -23,6 +23,9 @@ use crate::error::ModelError;
 use crate::params::Params;
 use crate::system::Characteristic;
 
+pub mod response;
+pub use response::{TrainChannel, TrainResponse, TrainState};
+
 /// A vehicle's bodies and wheelsets by name: the bounce dof, the pitch dof if any, the train
 /// position of the mass centre.
 type Points = std::collections::HashMap<String, (usize, Option<usize>, f64)>;
@@ -30,13 +33,30 @@ type Points = std::collections::HashMap<String, (usize, Option<usize>, f64)>;
 /// One elastic element between two points of the assembled train.
 #[derive(Debug, Clone, PartialEq)]
 struct Element {
-    /// What it is (`coach.secondary1`, `coupler[0]`).
+    /// What it is (`coach.secondary1`, `coupler1` for `couplers[0]`): its outputs' prefix.
     name: String,
     /// (dof, coefficient) of the upper end's displacement, and of the lower end's.
     upper: Vec<(usize, f64)>,
     lower: Vec<(usize, f64)>,
     stiffness: f64,
     damping: f64,
+}
+
+impl Element {
+    /// The name its outputs carry (`coach.secondary1.F`).
+    fn output_name(&self) -> String {
+        self.name.clone()
+    }
+
+    /// The compression u_upper - u_lower of the element for the displacements `q` (real or a
+    /// complex mode vector; entries beyond the degrees of freedom are not read).
+    fn extension<T>(&self, q: &[T]) -> T
+    where
+        T: Copy + std::ops::Mul<f64, Output = T> + std::ops::Sub<Output = T> + std::iter::Sum,
+    {
+        let u = |ends: &[(usize, f64)]| ends.iter().map(|&(d, c)| q[d] * c).sum::<T>();
+        u(&self.upper) - u(&self.lower)
+    }
 }
 
 /// A configuration assembled: its degrees of freedom, masses, elements and wheels.
@@ -233,6 +253,11 @@ pub struct TrainMode {
     pub kind: crate::spectrum::ModeKind,
     pub dominant: String,
     pub share: f64,
+    /// The null vector of the characteristic matrix at w (unit length): the mode's
+    /// displacement of every degree of freedom ([`Train::dofs`] order), then each wheel's
+    /// contact force over the first wheel's s_H (front first). A repeated zero's members hold
+    /// independent vectors of its null space.
+    pub shape: Vec<num_complex::Complex64>,
 }
 
 /// The static state of a train.
@@ -327,7 +352,7 @@ impl Train {
             );
             let x = |v: &VehicleConfig, k: usize| v.position + coupler.x[k];
             t.elements.push(Element {
-                name: format!("couplers[{c}]"),
+                name: format!("coupler{}", c + 1),
                 upper: at(
                     &points[front],
                     &coupler.bodies[0],
@@ -565,6 +590,7 @@ impl Train {
                     kind: *kind,
                     dominant,
                     share,
+                    shape,
                 });
             }
         }
@@ -661,10 +687,7 @@ impl Train {
         let element_force = self
             .elements
             .iter()
-            .map(|e| {
-                let u = |ends: &[(usize, f64)]| ends.iter().map(|&(d, c)| c * q[d]).sum::<f64>();
-                (e.name.clone(), e.stiffness * (u(&e.upper) - u(&e.lower)))
-            })
+            .map(|e| (e.name.clone(), e.stiffness * e.extension(&q)))
             .collect();
         Ok(TrainStatics {
             q,
