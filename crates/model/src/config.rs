@@ -19,6 +19,9 @@ use serde::Deserialize;
 
 use crate::params::{Contact, Params};
 
+mod fields;
+pub use fields::{Field, NamedField};
+
 /// A configuration that cannot be a vehicle: where (a JSON path) and why.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 #[error("{path}: {message}")]

@@ -183,3 +183,55 @@ fn trains_are_checked_across_their_vehicles() {
     let e = TrainConfig::from_json(&twins.to_string()).unwrap_err();
     assert_eq!(e.path, "vehicles[3].name", "{e}");
 }
+
+/// Every number of every shipped configuration is listed once, under a unique name, and reads
+/// back what was written; a value out of its range written through a field is refused by
+/// validation at the field's own path.
+#[test]
+fn every_number_of_a_configuration_is_a_named_field() {
+    for (name, text) in SHIPPED {
+        let c = TrainConfig::from_json(text).expect("valid");
+        let fields = c.fields();
+        let mut names: Vec<&str> = fields.iter().map(|f| f.name.as_str()).collect();
+        names.sort();
+        let before = names.len();
+        names.dedup();
+        assert_eq!(names.len(), before, "{name}: a field name twice");
+        // Count the numbers in the JSON text itself (every one is a field).
+        let value: serde_json::Value = serde_json::from_str(text).expect("JSON");
+        fn numbers(v: &serde_json::Value) -> usize {
+            match v {
+                serde_json::Value::Number(_) => 1,
+                serde_json::Value::Array(a) => a.iter().map(numbers).sum(),
+                serde_json::Value::Object(o) => o.values().map(numbers).sum(),
+                _ => 0,
+            }
+        }
+        // ... and the defaulted ones: a vehicle's position, a body's x.
+        let vehicles = value["vehicles"].as_array().expect("vehicles");
+        let defaulted: usize = vehicles
+            .iter()
+            .map(|v| {
+                let bodies = v["bodies"].as_array().expect("bodies");
+                usize::from(v.get("position").is_none())
+                    + bodies.iter().filter(|b| b.get("x").is_none()).count()
+            })
+            .sum();
+        assert_eq!(
+            fields.len(),
+            numbers(&value) + defaulted,
+            "{name}: every number is a field"
+        );
+        for f in &fields {
+            let mut d = c.clone();
+            let x = f.field.get(&c) * 1.25 + 0.125;
+            f.field.set(&mut d, x);
+            assert_eq!(f.field.get(&d), x, "{}", f.name);
+            if f.unit == "kg" {
+                f.field.set(&mut d, -1.0);
+                let e = d.validate().expect_err("a negative mass");
+                assert_eq!(e.path, f.path, "{}", f.name);
+            }
+        }
+    }
+}
