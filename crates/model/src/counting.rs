@@ -10,11 +10,41 @@ use super::spectrum::SearchRegion;
 use super::system::Characteristic;
 use super::tracking::newton_ratio;
 
+/// A complex number as a unit phase factor and the logarithm of its modulus: the deflated
+/// determinant of a train is det M over a product of a hundred or more distances |w - w_j| of
+/// hundreds, far below the smallest double (a coach and its 24 zeros reach 1e-60, four coaches
+/// 1e-169, where the complex division of two samples already underflows).
+#[derive(Debug, Clone, Copy)]
+struct Scaled {
+    unit: C64,
+    log_modulus: f64,
+}
+
+impl Scaled {
+    fn of(z: C64) -> Scaled {
+        let r = z.norm();
+        Scaled {
+            unit: z / r,
+            log_modulus: r.ln(),
+        }
+    }
+
+    /// arg(self / other) and ln|self / other| (NaN if either is zero or not finite).
+    fn change_from(self, other: Scaled) -> (f64, f64) {
+        (
+            (self.unit * other.unit.conj()).arg(),
+            self.log_modulus - other.log_modulus,
+        )
+    }
+}
+
 /// det M(w) / prod (w - w_j) over known zeros.
-fn deflated<S: Characteristic>(sys: &S, known: &[C64], w: C64) -> Result<C64, ModelError> {
-    let mut d = sys.det(w)?;
+fn deflated<S: Characteristic>(sys: &S, known: &[C64], w: C64) -> Result<Scaled, ModelError> {
+    let mut d = Scaled::of(sys.det(w)?);
     for r in known {
-        d /= w - r;
+        let q = Scaled::of(w - r);
+        d.unit *= q.unit.conj();
+        d.log_modulus -= q.log_modulus;
     }
     Ok(d)
 }
@@ -37,14 +67,14 @@ const NEAR_BRANCH: f64 = 0.25;
 /// phase by 2 pi between two samples that look alike (seen with a track mode 0.1 1/s inside the
 /// region edge, 39 1/s above the branch point).
 struct Contour<'a> {
-    g: &'a dyn Fn(C64) -> Result<C64, ModelError>,
+    g: &'a dyn Fn(C64) -> Result<Scaled, ModelError>,
     branch_points: Vec<C64>,
     max_segment: f64,
 }
 
 impl Contour<'_> {
     fn new<'a>(
-        g: &'a dyn Fn(C64) -> Result<C64, ModelError>,
+        g: &'a dyn Fn(C64) -> Result<Scaled, ModelError>,
         cut: &Cut,
         max_segment: f64,
     ) -> Contour<'a> {
@@ -89,18 +119,25 @@ impl Contour<'_> {
         Ok(total)
     }
 
-    fn segment(&self, a: C64, b: C64, ga: C64, gb: C64, depth: u32) -> Result<f64, ModelError> {
+    fn segment(
+        &self,
+        a: C64,
+        b: C64,
+        ga: Scaled,
+        gb: Scaled,
+        depth: u32,
+    ) -> Result<f64, ModelError> {
         let m = 0.5 * (a + b);
         let gm = (self.g)(m)?;
-        let d1 = gm / ga;
-        let d2 = gb / gm;
-        let smooth = d1.arg().abs() <= MAX_PHASE_STEP
-            && d2.arg().abs() <= MAX_PHASE_STEP
-            && d1.norm().ln().abs() <= MAX_LOG_MODULUS_STEP
-            && d2.norm().ln().abs() <= MAX_LOG_MODULUS_STEP;
+        let (phase1, modulus1) = gm.change_from(ga);
+        let (phase2, modulus2) = gb.change_from(gm);
+        let smooth = phase1.abs() <= MAX_PHASE_STEP
+            && phase2.abs() <= MAX_PHASE_STEP
+            && modulus1.abs() <= MAX_LOG_MODULUS_STEP
+            && modulus2.abs() <= MAX_LOG_MODULUS_STEP;
         let short = (b - a).norm() <= NEAR_BRANCH * self.clearance(a, b);
         if smooth && short {
-            return Ok(d1.arg() + d2.arg());
+            return Ok(phase1 + phase2);
         }
         if depth > 48 || (b - a).norm() < 1e-10 * a.norm().max(1.0) {
             return Err(ModelError::CountFailed {
@@ -268,4 +305,39 @@ fn newton_deflated<S: Characteristic>(sys: &S, known: &[C64], start: C64) -> Opt
         }
     }
     None
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The phase is followed through values far below the smallest double's square root (a
+    /// deflated determinant of four coaches is about 1e-169, where dividing two samples as
+    /// complex numbers underflows), and beyond the range of doubles altogether.
+    #[test]
+    fn winding_numbers_hold_for_values_beyond_the_double_range() {
+        let cut = Cut {
+            re_max: -1e3,
+            gap: None,
+        };
+        for log_scale in [-160.0f64, -300.0, -2000.0] {
+            // g(w) = e^{log_scale} (w - 1)(w - 2i), sampled as a scaled number.
+            let g = |w: C64| {
+                let mut s = Scaled::of((w - 1.0) * (w - C64::new(0.0, 2.0)));
+                s.log_modulus += log_scale;
+                Ok(s)
+            };
+            let contour = Contour::new(&g, &cut, 1.0);
+            assert_eq!(
+                winding_in_cell([0.0, 3.0, -1.0, 1.0], &contour).expect("counted"),
+                1,
+                "{log_scale}"
+            );
+            assert_eq!(
+                winding_in_cell([-3.0, 3.0, -3.0, 3.0], &contour).expect("counted"),
+                2,
+                "{log_scale}"
+            );
+        }
+    }
 }
