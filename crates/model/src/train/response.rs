@@ -25,7 +25,7 @@ use crate::beam::{Factored, MovingBeam};
 use crate::dd::{Dd, DdComplex};
 use crate::error::ModelError;
 use crate::params::Params;
-use crate::response::{advance_modes, refuse_overflow, StepFactors};
+use crate::response::{advance_modes, refuse_overflow, RawModalState, StepFactors};
 use crate::spectrum::ModeKind;
 
 /// One output of a general vehicle's response.
@@ -149,6 +149,19 @@ impl TrainState {
         }
         .prepare(&self.w, h)?;
         refuse_overflow(&self.q64, &self.cache, &self.w, self.time() + h)
+    }
+
+    /// The exact content of the state (time and amplitudes as double-double parts), for
+    /// serialisation; [`TrainResponse::restore`] takes it back.
+    pub fn to_raw(&self) -> RawModalState {
+        RawModalState {
+            time: [self.time.hi, self.time.lo],
+            q: self
+                .q
+                .iter()
+                .map(|q| [q.re.hi, q.re.lo, q.im.hi, q.im.lo])
+                .collect(),
+        }
     }
 
     /// The amplitudes of the representatives (Im w >= 0) with their frequencies.
@@ -301,6 +314,33 @@ impl TrainResponse {
     /// [`Train::channels`]).
     pub fn channels(&self) -> &[TrainChannel] {
         &self.channels
+    }
+
+    /// A state of this response with the exact content `raw` (from [`TrainState::to_raw`] of a
+    /// state of a response to the same configuration and parameters); `None` if the number of
+    /// modes differs, a value is not finite or the time is negative.
+    pub fn restore(&self, raw: &RawModalState) -> Option<TrainState> {
+        let finite = raw
+            .time
+            .iter()
+            .chain(raw.q.iter().flatten())
+            .all(|x| x.is_finite());
+        if raw.q.len() != self.reps.len() || !finite || raw.time[0] < 0.0 {
+            return None;
+        }
+        let mut s = self.state_at(0.0);
+        s.time = Dd {
+            hi: raw.time[0],
+            lo: raw.time[1],
+        };
+        for (r, q) in raw.q.iter().enumerate() {
+            s.q[r] = DdComplex {
+                re: Dd { hi: q[0], lo: q[1] },
+                im: Dd { hi: q[2], lo: q[3] },
+            };
+            s.q64[r] = s.q[r].to_c64();
+        }
+        Some(s)
     }
 
     /// The modal state at time t after release (direct evaluation a_k e^{w_k t}).
