@@ -83,6 +83,9 @@ pub struct Train {
     /// characteristic matrix uses them).
     k_matrix: DMatrix<f64>,
     c_matrix: DMatrix<f64>,
+    /// The degrees of freedom of each connected part of the train (a vehicle, or vehicles
+    /// joined by couplers), and the wheels of each: its vehicle block is its own.
+    blocks: Vec<(Vec<usize>, Vec<usize>)>,
 }
 
 /// A mode of the vehicle on a rigid track.
@@ -164,7 +167,11 @@ impl Characteristic for TrainSystem<'_> {
         if let Some(d) = self.cache.borrow().get(&key) {
             return Ok(*d);
         }
-        let d = self.train.matrix_on(&self.beam, w)?.determinant();
+        let d = if self.train.schur_pays() {
+            self.train.det_on(&self.beam, w)?
+        } else {
+            self.train.matrix_on(&self.beam, w)?.determinant()
+        };
         self.cache.borrow_mut().insert(key, d);
         Ok(d)
     }
@@ -288,6 +295,7 @@ impl Train {
             contact: Vec::new(),
             k_matrix: DMatrix::zeros(0, 0),
             c_matrix: DMatrix::zeros(0, 0),
+            blocks: Vec::new(),
         };
         // Per vehicle: name -> the displacement of its point at train position X, as
         // (dof, coefficient) pairs.
@@ -376,7 +384,130 @@ impl Train {
         }
         t.k_matrix = t.assemble(|e| e.stiffness);
         t.c_matrix = t.assemble(|e| e.damping);
+        t.blocks = t.connected_parts();
         t
+    }
+
+    /// The connected parts of the element graph: dofs joined by an element (or by being one
+    /// body's bounce and pitch) are in one part; each part with the wheels on its dofs.
+    fn connected_parts(&self) -> Vec<(Vec<usize>, Vec<usize>)> {
+        let n = self.dofs.len();
+        let mut part: Vec<usize> = (0..n).collect();
+        fn root(part: &mut [usize], mut i: usize) -> usize {
+            while part[i] != i {
+                part[i] = part[part[i]];
+                i = part[i];
+            }
+            i
+        }
+        for i in 0..n {
+            for j in 0..n {
+                if self.k_matrix[(i, j)] != 0.0 || self.c_matrix[(i, j)] != 0.0 {
+                    let (a, b) = (root(&mut part, i), root(&mut part, j));
+                    part[a] = b;
+                }
+            }
+        }
+        let mut blocks: Vec<(usize, Vec<usize>, Vec<usize>)> = Vec::new();
+        for d in 0..n {
+            let r = root(&mut part, d);
+            match blocks.iter_mut().find(|b| b.0 == r) {
+                Some(b) => b.1.push(d),
+                None => blocks.push((r, vec![d], Vec::new())),
+            }
+        }
+        for (j, &d) in self.wheel_dof.iter().enumerate() {
+            let r = root(&mut part, d);
+            if let Some(b) = blocks.iter_mut().find(|b| b.0 == r) {
+                b.2.push(j);
+            }
+        }
+        blocks.into_iter().map(|b| (b.1, b.2)).collect()
+    }
+
+    /// Whether the determinant is cheaper through the Schur complement ([`Train::det_on`]) than
+    /// dense: measured, a coach (one part, 14 unknowns) 20 against 12.5 us a determinant, four
+    /// coaches (four parts, 56 unknowns) 70 against 234 us.
+    fn schur_pays(&self) -> bool {
+        self.blocks.len() > 1 || self.dofs.len() + self.wheels.len() > 30
+    }
+
+    /// det of [`Train::matrix_on`] at w by the Schur complement onto the contacts: with the
+    /// vehicle rows P (block diagonal over the train's connected parts), the contact columns Q
+    /// and rows R and the contact block D, det = det P det(D - R P^-1 Q), each part's P
+    /// factored alone (a coach's 10 x 10 instead of the dense 14 x 14; four coaches' four
+    /// 10 x 10 and one 16 x 16 instead of 56 x 56). Where a part's P is singular to rounding
+    /// (the free vehicle's rigid-body modes at w = 0) the dense determinant is taken.
+    fn det_on(
+        &self,
+        beam: &MovingBeam,
+        w: num_complex::Complex64,
+    ) -> Result<num_complex::Complex64, ModelError> {
+        use num_complex::Complex64 as C64;
+        let m = self.wheels.len();
+        let factored = beam.factor(w)?;
+        let s_ref = self.contact[0].0;
+        let scale = W_REF * W_REF;
+        let mut d = DMatrix::<C64>::zeros(m, m);
+        for j in 0..m {
+            let (s_h, k_h) = self.contact[j];
+            d[(j, j)] += s_ref / (s_h + k_h * w);
+            for k in 0..m {
+                d[(j, k)] += factored.green_value(self.wheel_x[j] - self.wheel_x[k]) * s_ref;
+            }
+        }
+        let mut det = C64::new(1.0, 0.0);
+        for (dofs, wheels) in &self.blocks {
+            let nb = dofs.len();
+            let p = DMatrix::<C64>::from_fn(nb, nb, |a, b| {
+                let (i, j) = (dofs[a], dofs[b]);
+                let mut x = w * self.c_matrix[(i, j)] + self.k_matrix[(i, j)];
+                if i == j {
+                    x += w * w * self.inertia[i];
+                }
+                x / (self.inertia[i] * scale)
+            });
+            let lu = p.lu();
+            let block_det = lu.determinant();
+            let largest = lu.u().iter().map(|x| x.norm()).fold(0.0, f64::max);
+            let smallest = (0..nb)
+                .map(|a| lu.u()[(a, a)].norm())
+                .fold(f64::MAX, f64::min);
+            // (NaN pivots fail the test too.)
+            let regular = smallest > 1e-10 * largest;
+            if !regular {
+                return Ok(self.matrix_on(beam, w)?.determinant());
+            }
+            det *= block_det;
+            if wheels.is_empty() {
+                continue;
+            }
+            // P^-1 Q for this part's wheels: Q has s_ref / (m W^2) at each wheel's dof.
+            let mut q = DMatrix::<C64>::zeros(nb, wheels.len());
+            for (c, &j) in wheels.iter().enumerate() {
+                let dof = self.wheel_dof[j];
+                let a = dofs
+                    .iter()
+                    .position(|&x| x == dof)
+                    .expect("the wheel's part");
+                q[(a, c)] = C64::new(s_ref / (self.inertia[dof] * scale), 0.0);
+            }
+            let x = lu.solve(&q).ok_or(ModelError::FitFailed {
+                what: "a vehicle block of the characteristic matrix",
+            })?;
+            // R has -1 at each wheel's dof: D - R P^-1 Q adds P^-1 Q's rows of the wheels.
+            for (r, &j) in wheels.iter().enumerate() {
+                let a = dofs
+                    .iter()
+                    .position(|&x| x == self.wheel_dof[j])
+                    .expect("the wheel's part");
+                for (c, &k) in wheels.iter().enumerate() {
+                    d[(j, k)] += x[(a, c)];
+                }
+                let _ = r;
+            }
+        }
+        Ok(det * d.determinant())
     }
 
     fn add(&mut self, name: String, inertia: f64, gravity_mass: f64) -> usize {
@@ -695,5 +826,62 @@ impl Train {
             rail,
             element_force,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use num_complex::Complex64 as C64;
+
+    /// The Schur complement onto the contacts gives the dense determinant of the characteristic
+    /// matrix, for one vehicle, four coaches (four parts) and coupled vehicles (one part), at
+    /// frequencies over the search region, near the real axis and at w = 0 (where the free
+    /// vehicle's P is singular and the dense determinant is taken).
+    #[test]
+    fn the_schur_determinant_is_the_dense_one() {
+        let shipped = [
+            include_str!("../../../configs/coach.json"),
+            include_str!("../../../configs/train4.json"),
+            include_str!("../../../configs/freight.json"),
+        ];
+        let mut coupled = TrainConfig::from_json(shipped[1]).expect("valid");
+        coupled.couplers.push(crate::config::CouplerConfig {
+            between: [
+                coupled.vehicles[0].name.clone(),
+                coupled.vehicles[1].name.clone(),
+            ],
+            bodies: ["carbody".into(), "carbody".into()],
+            x: [-12.0, 12.0],
+            stiffness: 1e6,
+            damping: 1e4,
+        });
+        coupled.validate().expect("a valid coupled train");
+        let mut configs: Vec<TrainConfig> = shipped
+            .iter()
+            .map(|t| TrainConfig::from_json(t).expect("valid"))
+            .collect();
+        configs.push(coupled);
+        let p = Params::default();
+        let beam = MovingBeam::new(&p);
+        for c in &configs {
+            let train = Train::new(c);
+            for w in [
+                C64::new(-3.0, 70.0),
+                C64::new(-30.0, 250.0),
+                C64::new(-200.0, 3500.0),
+                C64::new(150.0, 0.0),
+                C64::new(-10.0, 1e-3),
+                C64::new(0.0, 0.0),
+            ] {
+                let dense = train.matrix_on(&beam, w).expect("formed").determinant();
+                let schur = train.det_on(&beam, w).expect("formed");
+                assert!(
+                    (dense - schur).norm() <= 1e-11 * dense.norm(),
+                    "{} at {w}: {dense:e} vs {schur:e}",
+                    c.name
+                );
+            }
+        }
     }
 }
