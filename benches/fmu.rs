@@ -25,7 +25,7 @@ fn callbacks() -> fmi2CallbackFunctions {
 
 fn instantiated(cb: &fmi2CallbackFunctions) -> fmi2Component {
     let name = CString::new("bench").unwrap();
-    let token = CString::new(instantiation_token::<TrackVehicle>()).unwrap();
+    let token = CString::new(instantiation_token(&TrackVehicle::default())).unwrap();
     // SAFETY: valid strings and callbacks that outlive the instance.
     unsafe { fmi2Instantiate(name.as_ptr(), 1, token.as_ptr(), null(), cb, 0, 0) }
 }

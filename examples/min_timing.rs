@@ -22,7 +22,7 @@ use trackvehicle_fmi2::c_api::bindings::{fmi2CallbackFunctions, fmi2Component};
 /// Initialised after setting the named Real parameters.
 fn initialised(cb: &fmi2CallbackFunctions, set: &[(&str, f64)]) -> fmi2Component {
     let name = CString::new("timing").unwrap();
-    let token = CString::new(instantiation_token::<TrackVehicle>()).unwrap();
+    let token = CString::new(instantiation_token(&TrackVehicle::default())).unwrap();
     let vr: Vec<u32> = set
         .iter()
         .map(|(name, _)| variables::lookup(name).expect("a variable").1)

@@ -15,7 +15,7 @@ impl LogSink for Quiet {
 }
 
 fn main() {
-    let rows = TrackVehicle::table().rows();
+    let rows = TrackVehicle::default().table().rows();
     let mut worst = (0.0, String::new());
     for (k, name) in Params::names().iter().enumerate() {
         let (lo, hi) = Params::ranges()[k];
@@ -24,7 +24,7 @@ fn main() {
                 .iter()
                 .find(|r| r.name == *name)
                 .expect("a parameter row");
-            let mut m = TrackVehicle::new();
+            let mut m = TrackVehicle::default();
             m.set(&v.access, Value::Real(x));
             let t = Instant::now();
             let r = m.exit_initialization(&Quiet);

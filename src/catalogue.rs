@@ -5,6 +5,7 @@
 use crate::companions::irregularity::TrackIrregularity;
 use crate::companions::skyhook::SkyhookController;
 use crate::description::{model_description, variables_markdown};
+use crate::fmu::{FmuError, FmuModel};
 use crate::track_vehicle::TrackVehicle;
 
 /// One FMU: its identifier, committed modelDescription.xml path, and generators.
@@ -18,8 +19,21 @@ pub struct Entry {
     pub library: &'static str,
     /// Its static content (documentation/, ...), relative to the repository.
     pub template: &'static str,
-    pub model_description: fn() -> String,
-    pub variables_markdown: fn() -> String,
+    /// Its modelDescription.xml (of the instance fmi2Instantiate builds without resources).
+    pub model_description: fn() -> Result<String, FmuError>,
+    /// Its variables page (docs/variables*.md).
+    pub variables_markdown: fn() -> Result<String, FmuError>,
+}
+
+/// modelDescription.xml of `M` as instantiated without resources: every model of the catalogue
+/// has one definition and needs nothing from its resources directory.
+fn description_of<M: FmuModel>() -> Result<String, FmuError> {
+    M::instantiate(None).map(|m| model_description(&m))
+}
+
+/// The variables page of `M` as instantiated without resources.
+fn variables_of<M: FmuModel>() -> Result<String, FmuError> {
+    M::instantiate(None).map(|m| variables_markdown(&m))
 }
 
 /// Every FMU of the crate; the first is the default of the command-line tool.
@@ -30,8 +44,8 @@ pub const ENTRIES: &[Entry] = &[
         crate_dir: ".",
         library: "libtrackvehicle.so",
         template: "fmu-template",
-        model_description: model_description::<TrackVehicle>,
-        variables_markdown: variables_markdown::<TrackVehicle>,
+        model_description: description_of::<TrackVehicle>,
+        variables_markdown: variables_of::<TrackVehicle>,
     },
     Entry {
         identifier: "TrackIrregularity",
@@ -39,8 +53,8 @@ pub const ENTRIES: &[Entry] = &[
         crate_dir: "crates/fmus/track-irregularity",
         library: "libtrack_irregularity.so",
         template: "crates/fmus/track-irregularity/fmu-template",
-        model_description: model_description::<TrackIrregularity>,
-        variables_markdown: variables_markdown::<TrackIrregularity>,
+        model_description: description_of::<TrackIrregularity>,
+        variables_markdown: variables_of::<TrackIrregularity>,
     },
     Entry {
         identifier: "SkyhookController",
@@ -48,8 +62,8 @@ pub const ENTRIES: &[Entry] = &[
         crate_dir: "crates/fmus/skyhook-controller",
         library: "libskyhook_controller.so",
         template: "crates/fmus/skyhook-controller/fmu-template",
-        model_description: model_description::<SkyhookController>,
-        variables_markdown: variables_markdown::<SkyhookController>,
+        model_description: description_of::<SkyhookController>,
+        variables_markdown: variables_of::<SkyhookController>,
     },
 ];
 

@@ -353,6 +353,19 @@ impl TrackVehicle {
     }
 }
 
+/// The start values (fmi2Instantiate and fmi2Reset).
+impl Default for TrackVehicle {
+    fn default() -> TrackVehicle {
+        TrackVehicle {
+            setup: Setup::default(),
+            inputs: Inputs::default(),
+            solved: None,
+            unsolvable: None,
+            released: false,
+        }
+    }
+}
+
 impl FmuModel for TrackVehicle {
     type Access = Access;
     type Saved = Saved;
@@ -382,18 +395,17 @@ impl FmuModel for TrackVehicle {
         },
     };
 
-    fn table() -> &'static Table<Access> {
+    fn table(&self) -> &'static Table<Access> {
         variables::table()
     }
 
-    fn new() -> TrackVehicle {
-        TrackVehicle {
-            setup: Setup::default(),
-            inputs: Inputs::default(),
-            solved: None,
-            unsolvable: None,
-            released: false,
-        }
+    /// Needs nothing from the resources: one definition, the start values.
+    fn instantiate(_resources: Option<&std::path::Path>) -> Result<TrackVehicle, FmuError> {
+        Ok(TrackVehicle::default())
+    }
+
+    fn reset(&self) -> TrackVehicle {
+        TrackVehicle::default()
     }
 
     fn exit_initialization(&mut self, log: &dyn LogSink) -> Result<Status, FmuError> {
@@ -999,7 +1011,7 @@ mod tests {
     /// check and dropped with it, so the next restore had to solve again).
     #[test]
     fn refused_restore_keeps_the_solved_model() {
-        let mut m = TrackVehicle::new();
+        let mut m = TrackVehicle::default();
         m.exit_initialization(&Quiet).expect("defaults solve");
         let running = FmiState::StepComplete;
         let good = m.save(running);

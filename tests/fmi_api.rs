@@ -21,7 +21,7 @@ use trackvehicle_fmi2::c_api::bindings::{
 
 fn instantiate(cb: &fmi2CallbackFunctions) -> fmi2Component {
     let name = CString::new("test").unwrap();
-    let token = CString::new(instantiation_token::<TrackVehicle>()).unwrap();
+    let token = CString::new(instantiation_token(&TrackVehicle::default())).unwrap();
     // SAFETY: valid strings and callbacks that outlive the instance.
     let c = unsafe { fmi2Instantiate(name.as_ptr(), 1, token.as_ptr(), null(), cb, 0, 0) };
     assert!(!c.is_null());
@@ -171,7 +171,7 @@ fn misuse_returns_an_error_and_nothing_crashes() {
         // Wrong token, model exchange, null name.
         let name = CString::new("x").unwrap();
         let bad = CString::new("{not-this-model}").unwrap();
-        let token = CString::new(instantiation_token::<TrackVehicle>()).unwrap();
+        let token = CString::new(instantiation_token(&TrackVehicle::default())).unwrap();
         assert!(fmi2Instantiate(name.as_ptr(), 1, bad.as_ptr(), null(), &cb, 0, 0).is_null());
         assert!(fmi2Instantiate(name.as_ptr(), 0, token.as_ptr(), null(), &cb, 0, 0).is_null());
         assert!(fmi2Instantiate(null(), 1, token.as_ptr(), null(), &cb, 0, 0).is_null());

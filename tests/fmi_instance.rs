@@ -19,6 +19,7 @@ fn instance<M: FmuModel>() -> Instance<M> {
             environment: std::ptr::null_mut(),
         },
         false,
+        M::instantiate(None).unwrap(),
     )
 }
 
@@ -31,7 +32,12 @@ fn running<M: FmuModel>() -> Instance<M> {
 }
 
 fn vr<M: FmuModel>(name: &str) -> u32 {
-    M::table().lookup(name).unwrap().1
+    M::instantiate(None)
+        .unwrap()
+        .table()
+        .lookup(name)
+        .unwrap()
+        .1
 }
 
 fn set_reals<M: FmuModel>(i: &mut Instance<M>, values: &[(&str, f64)]) -> Result<Success, Failure> {
@@ -78,7 +84,7 @@ fn a_track_vehicle_state_round_trips_exactly_in_its_format() {
     // ..., and a CRC-32 of everything before it (zlib's).
     assert_eq!(&bytes[..8], b"TVFMUSTA");
     assert_eq!(&bytes[8..12], &4u32.to_le_bytes());
-    let token = TrackVehicle::token().as_bytes();
+    let token = TrackVehicle::default().token().as_bytes();
     assert_eq!(bytes[12] as usize, token.len());
     let at = 13 + token.len();
     assert_eq!(&bytes[13..at], token);
@@ -91,7 +97,7 @@ fn a_track_vehicle_state_round_trips_exactly_in_its_format() {
         u32::from_le_bytes(bytes[n - 4..].try_into().unwrap()),
         crc32fast::hash(&bytes[..n - 4])
     );
-    let back = Snapshot::<TrackVehicle>::deserialize(&bytes).unwrap();
+    let back = Snapshot::<TrackVehicle>::deserialize(&bytes, &TrackVehicle::default()).unwrap();
     assert_eq!(back.parameters, s.parameters);
     assert_eq!(back.saved, s.saved);
     assert_eq!((back.start_time, back.stop_time), (1.5, Some(10.0)));
@@ -103,7 +109,7 @@ fn a_track_vehicle_state_round_trips_exactly_in_its_format() {
     early.stop_time = None;
     let bytes = early.serialize();
     assert_eq!(
-        Snapshot::<TrackVehicle>::deserialize(&bytes)
+        Snapshot::<TrackVehicle>::deserialize(&bytes, &TrackVehicle::default())
             .unwrap()
             .serialize(),
         bytes
@@ -173,7 +179,9 @@ fn bad_track_vehicle_state_bytes_are_refused_with_a_reason() {
         ),
     ];
     for (bad, why) in cases {
-        let e = Snapshot::<TrackVehicle>::deserialize(&bad).err().unwrap();
+        let e = Snapshot::<TrackVehicle>::deserialize(&bad, &TrackVehicle::default())
+            .err()
+            .unwrap();
         assert!(
             e.starts_with("fmi2DeSerializeFMUstate: ") && e.contains(why),
             "{why}: {e}"
@@ -260,9 +268,9 @@ fn a_companion_state_with_inputs_restores_in_a_fresh_instance() {
         t += 1e-3;
     }
     let bytes = a.snapshot().unwrap().serialize();
-    let snap = Snapshot::<T>::deserialize(&bytes).unwrap();
-    assert_eq!(snap.inputs[0], Value::Real(18.0 + 0.03 * 29.0));
     let mut b = instance::<T>();
+    let snap = Snapshot::<T>::deserialize(&bytes, b.model()).unwrap();
+    assert_eq!(snap.inputs[0], Value::Real(18.0 + 0.03 * 29.0));
     b.restore(&snap).unwrap();
     assert_eq!(b.state, FmiState::StepComplete);
     assert_eq!(b.time().to_bits(), a.time().to_bits());
@@ -279,8 +287,9 @@ fn a_companion_state_with_inputs_restores_in_a_fresh_instance() {
     let mut c = instance::<T>();
     c.set(&[vr::<T>("random.seed")], |_| Value::Integer(-7))
         .unwrap();
-    let s = Snapshot::<T>::deserialize(&c.snapshot().unwrap().serialize()).unwrap();
-    let seed = T::table()
+    let s = Snapshot::<T>::deserialize(&c.snapshot().unwrap().serialize(), c.model()).unwrap();
+    let seed = c
+        .table()
         .rows()
         .iter()
         .filter(|v| v.causality == trackvehicle_fmi2::fmu::Causality::Parameter)
@@ -365,7 +374,10 @@ fn directional_derivatives_are_the_models_and_only_of_outputs_by_inputs() {
     let s_h = trackvehicle_model::Params::default().contact.s_h;
     assert!((d[0] + s_h).abs() < 0.01 * s_h, "{}", d[0]);
     // Integer value references are checked per type as well.
-    assert!(TrackVehicle::table().get(ScalarType::Integer, 0).is_some());
+    assert!(TrackVehicle::default()
+        .table()
+        .get(ScalarType::Integer, 0)
+        .is_some());
 }
 
 #[test]
@@ -510,7 +522,8 @@ fn inputs_outside_their_ranges_are_refused_and_leave_the_instance_whole() {
     assert!(message(i.restore(&bad)).contains("irregularity1.r"));
     let mut bad = good.clone();
     bad.saved.rates[2] = 1e20;
-    let Err(e) = Snapshot::<TrackVehicle>::deserialize(&bad.serialize()) else {
+    let Err(e) = Snapshot::<TrackVehicle>::deserialize(&bad.serialize(), &TrackVehicle::default())
+    else {
         panic!("an out-of-range rate deserialised")
     };
     assert!(

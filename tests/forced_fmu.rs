@@ -12,7 +12,7 @@ use trackvehicle::track_vehicle::TrackVehicle;
 #[test]
 fn declared_feed_through_is_the_forced_models() {
     let forced = ForcedResponse::new(&Params::default(), 0.0, false).unwrap();
-    let table = TrackVehicle::table();
+    let table = TrackVehicle::default().table();
     let mut wrong = Vec::new();
     let rows: Vec<(String, usize)> = Channel::ALL
         .iter()

@@ -98,7 +98,7 @@ fn step_size(rng: &mut Rng) -> f64 {
 fn sequence(rng: &mut Rng, calls: usize, found: &mut Findings) {
     let cb = callbacks();
     let name = CString::new("fuzz").unwrap();
-    let token = CString::new(instantiation_token::<TrackVehicle>()).unwrap();
+    let token = CString::new(instantiation_token(&TrackVehicle::default())).unwrap();
     let wrong = CString::new("{00000000-0000-0000-0000-000000000000}").unwrap();
     let rows: Vec<_> = reals().collect();
     let starts: Vec<f64> = {

@@ -19,7 +19,7 @@ fn declared<A>(row: &Variable<A>, known: &Variable<A>) -> bool {
 
 /// Every initial unknown of a model, read in Initialization Mode (as f64; Booleans 0 or 1).
 fn unknowns<M: FmuModel>(m: &mut M) -> Vec<f64> {
-    M::table()
+    m.table()
         .rows()
         .iter()
         .filter(|v| {
@@ -83,7 +83,7 @@ fn unknown_and_known_rows<M: FmuModel>() -> (
     Vec<&'static Variable<M::Access>>,
     Vec<&'static Variable<M::Access>>,
 ) {
-    let rows = M::table().rows();
+    let rows = M::instantiate(None).unwrap().table().rows();
     let of = |kinds: [Causality; 2]| {
         rows.iter()
             .filter(|v| kinds.contains(&v.causality))
@@ -102,11 +102,11 @@ fn unknown_and_known_rows<M: FmuModel>() -> (
 /// next to a velocity that is zero).
 fn undeclared<M: FmuModel>() -> Vec<(String, String)> {
     let (targets, knowns) = unknown_and_known_rows::<M>();
-    let base = unknowns(&mut M::new());
+    let base = unknowns(&mut M::instantiate(None).unwrap());
     let moved: Vec<Vec<f64>> = knowns
         .iter()
         .map(|known| {
-            let mut m = M::new();
+            let mut m = M::instantiate(None).unwrap();
             let value = perturbed(&mut m, known);
             m.set(&known.access, value);
             unknowns(&mut m)
@@ -172,7 +172,8 @@ impl trackvehicle::fmu::LogSink for Quiet {
 
 /// Every Real output of TrackVehicle in `state`.
 fn real_outputs(m: &mut TrackVehicle, state: FmiState) -> Vec<(&'static str, f64)> {
-    TrackVehicle::table()
+    TrackVehicle::default()
+        .table()
         .rows()
         .iter()
         .filter(|v| v.causality == Causality::Output && v.ty == ScalarType::Real)
@@ -192,14 +193,15 @@ fn real_outputs(m: &mut TrackVehicle, state: FmiState) -> Vec<(&'static str, f64
 fn outputs_read_in_initialization_mode_follow_an_input_set_there() {
     for rail_static in [false, true] {
         let name = |v: &str| {
-            TrackVehicle::table()
+            TrackVehicle::default()
+                .table()
                 .rows()
                 .iter()
                 .find(|r| r.name == v)
                 .expect("a variable")
                 .access
         };
-        let mut m = TrackVehicle::new();
+        let mut m = TrackVehicle::default();
         m.set(&name("initial.rail_static"), Value::Boolean(rail_static));
         let before = real_outputs(&mut m, INIT);
         m.set(&name("irregularity1.r"), Value::Real(1e-3));
@@ -248,7 +250,8 @@ fn real_outputs_of_the_table() -> (
     Vec<&'static Variable<<TrackVehicle as FmuModel>::Access>>,
     Vec<<TrackVehicle as FmuModel>::Access>,
 ) {
-    let outputs: Vec<_> = TrackVehicle::table()
+    let outputs: Vec<_> = TrackVehicle::default()
+        .table()
         .rows()
         .iter()
         .filter(|v| v.causality == Causality::Output && v.ty == ScalarType::Real)
@@ -264,10 +267,10 @@ fn real_outputs_of_the_table() -> (
 /// irregularity that the release does not have).
 #[test]
 fn directional_derivatives_in_initialization_mode_are_those_of_the_release() {
-    let rows = TrackVehicle::table().rows();
+    let rows = TrackVehicle::default().table().rows();
     let (outputs, accesses) = real_outputs_of_the_table();
     for input in rows.iter().filter(|v| v.causality == Causality::Input) {
-        let mut m = TrackVehicle::new();
+        let mut m = TrackVehicle::default();
         let base = real_outputs(&mut m, INIT);
         let mut derivative = vec![0.0; accesses.len()];
         m.directional_derivative(INIT, &accesses, &[input.access], &[1.0], &mut derivative)
@@ -304,7 +307,7 @@ fn directional_derivatives_in_initialization_mode_are_those_of_the_release() {
 /// each carries by the lever rule (an analytic check).
 #[test]
 fn directional_derivatives_by_parameters_in_initialization_mode() {
-    let rows = TrackVehicle::table().rows();
+    let rows = TrackVehicle::default().table().rows();
     let (outputs, accesses) = real_outputs_of_the_table();
     // A release from offsets, so that velocities and accelerations move with the parameters.
     let start = |m: &mut TrackVehicle| {
@@ -322,7 +325,7 @@ fn directional_derivatives_by_parameters_in_initialization_mode() {
         .iter()
         .filter(|v| v.causality == Causality::Parameter && v.ty == ScalarType::Real)
     {
-        let mut m = TrackVehicle::new();
+        let mut m = TrackVehicle::default();
         start(&mut m);
         let mut x = [0.0];
         m.get_real(INIT, &[p.access], &mut x).expect("readable");
@@ -331,7 +334,7 @@ fn directional_derivatives_by_parameters_in_initialization_mode() {
             .unwrap_or_else(|e| panic!("d / d {}: {e}", p.name));
         let h = if x[0] == 0.0 { 1e-5 } else { 1e-5 * x[0].abs() };
         let at = |value: f64| {
-            let mut m = TrackVehicle::new();
+            let mut m = TrackVehicle::default();
             start(&mut m);
             m.set(&p.access, Value::Real(value));
             let mut y = vec![0.0; accesses.len()];
@@ -370,7 +373,7 @@ fn directional_derivatives_by_parameters_in_initialization_mode() {
                 ("contact1.F", q.m1 + q.m * q.l2 / (q.l1 + q.l2)),
                 ("contact2.F", q.m2 + q.m * q.l1 / (q.l1 + q.l2)),
             ] {
-                let mut m = TrackVehicle::new();
+                let mut m = TrackVehicle::default();
                 let mut d = vec![0.0; accesses.len()];
                 m.directional_derivative(INIT, &accesses, &[p.access], &[1.0], &mut d)
                     .expect("derivative");
@@ -394,7 +397,7 @@ fn directional_derivatives_by_parameters_in_initialization_mode() {
 /// 1e-3 and 2e-3, then `choice` (values selecting alternatives: a profile's kind, a saturated
 /// controller), whose rows are left out of the scaling.
 fn generic<M: FmuModel>(choice: &[(&str, Value)]) -> M {
-    let mut m = M::new();
+    let mut m = M::instantiate(None).unwrap();
     let mut seed = 0x2545_f491_4f6c_dd1du64;
     let mut uniform = || {
         seed ^= seed << 13;
@@ -402,7 +405,7 @@ fn generic<M: FmuModel>(choice: &[(&str, Value)]) -> M {
         seed ^= seed << 17;
         (seed >> 11) as f64 / (1u64 << 53) as f64
     };
-    for v in M::table().rows() {
+    for v in m.table().rows() {
         let chosen = choice.iter().find(|(n, _)| *n == v.name);
         if let Some((_, value)) = chosen {
             m.set(&v.access, *value);

@@ -12,7 +12,7 @@ fn committed_model_description_is_up_to_date() {
     );
     let committed = std::fs::read_to_string(path).expect("modelDescription/modelDescription.xml");
     assert!(
-        committed == model_description::<TrackVehicle>(),
+        committed == model_description(&TrackVehicle::default()),
         "modelDescription/modelDescription.xml is out of date: regenerate it with\n  \
          cargo run --bin trackvehicle -- model-description > modelDescription/modelDescription.xml"
     );
@@ -20,7 +20,7 @@ fn committed_model_description_is_up_to_date() {
 
 #[test]
 fn every_variable_is_described_once_with_its_value_reference() {
-    let xml = model_description::<TrackVehicle>();
+    let xml = model_description(&TrackVehicle::default());
     for (i, v) in variables::reals().enumerate() {
         let tag = format!("name=\"{}\" valueReference=\"{i}\"", v.name);
         assert_eq!(xml.matches(&tag).count(), 1, "{}", v.name);
@@ -28,7 +28,7 @@ fn every_variable_is_described_once_with_its_value_reference() {
     assert!(xml.contains("name=\"modes.count\" valueReference=\"0\""));
     assert!(xml.contains(&format!(
         "guid=\"{}\"",
-        instantiation_token::<TrackVehicle>()
+        instantiation_token(&TrackVehicle::default())
     )));
     // Structured names for the mode rows.
     assert!(xml.contains("name=\"mode[8].damping_ratio\""));
@@ -39,7 +39,7 @@ fn docs_variables_is_up_to_date() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/docs/variables.md");
     let committed = std::fs::read_to_string(path).expect("docs/variables.md");
     assert!(
-        committed == variables_markdown::<TrackVehicle>(),
+        committed == variables_markdown(&TrackVehicle::default()),
         "docs/variables.md is out of date: regenerate it with\n  \
          cargo run --bin trackvehicle -- variables > docs/variables.md"
     );
@@ -53,7 +53,7 @@ fn committed_companion_descriptions_and_pages_are_up_to_date() {
         let path = format!("{}/{}", env!("CARGO_MANIFEST_DIR"), entry.description_path);
         let committed = std::fs::read_to_string(&path).expect(entry.description_path);
         assert!(
-            committed == (entry.model_description)(),
+            committed == (entry.model_description)().unwrap(),
             "{} is out of date: regenerate it with\n  \
              cargo run --bin trackvehicle -- model-description {} > {}",
             entry.description_path,
@@ -64,7 +64,7 @@ fn committed_companion_descriptions_and_pages_are_up_to_date() {
         let committed = std::fs::read_to_string(format!("{}/{page}", env!("CARGO_MANIFEST_DIR")))
             .expect("the variables page");
         assert!(
-            committed == (entry.variables_markdown)(),
+            committed == (entry.variables_markdown)().unwrap(),
             "{page} is out of date: regenerate it with\n  \
              cargo run --bin trackvehicle -- variables {} > {page}",
             entry.identifier
@@ -86,7 +86,7 @@ fn the_catalogue_paths_are_the_models_own() {
         trackvehicle::companions::skyhook::SkyhookController::INFO.identifier
     );
     for e in entries.iter() {
-        let xml = (e.model_description)();
+        let xml = (e.model_description)().unwrap();
         assert!(xml.contains(&format!("modelIdentifier=\"{}\"", e.identifier)));
     }
 }
@@ -99,7 +99,7 @@ fn the_catalogue_paths_are_the_models_own() {
 fn boolean_and_integer_unknowns_declare_no_linear_dependency() {
     use quick_xml::events::Event;
     for e in trackvehicle::catalogue::ENTRIES {
-        let xml = (e.model_description)();
+        let xml = (e.model_description)().unwrap();
         let mut reader = quick_xml::Reader::from_str(&xml);
         // The type of each ScalarVariable, in index order.
         let mut types: Vec<String> = Vec::new();
@@ -155,13 +155,13 @@ fn boolean_and_integer_unknowns_declare_no_linear_dependency() {
 
 #[test]
 fn token_changes_with_the_content() {
-    let t = instantiation_token::<TrackVehicle>();
+    let t = instantiation_token(&TrackVehicle::default());
     assert_eq!(t.len(), 38);
-    assert!(model_description::<TrackVehicle>().contains(&format!("guid=\"{t}\"")));
+    assert!(model_description(&TrackVehicle::default()).contains(&format!("guid=\"{t}\"")));
     assert_ne!(
-        trackvehicle::description::token_of_model::<TrackVehicle>(),
-        trackvehicle::description::token_of_model::<
-            trackvehicle::companions::skyhook::SkyhookController,
-        >()
+        trackvehicle::description::token_of_model(&TrackVehicle::default()),
+        trackvehicle::description::token_of_model(
+            &trackvehicle::companions::skyhook::SkyhookController::default()
+        )
     );
 }

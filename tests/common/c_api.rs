@@ -46,7 +46,7 @@ pub fn get(c: fmi2Component, name: &str) -> f64 {
 /// A TrackVehicle instance with its start values, initialised at t = 0.
 pub fn initialised(cb: &fmi2CallbackFunctions) -> fmi2Component {
     let name = CString::new("test").unwrap();
-    let token = CString::new(instantiation_token::<TrackVehicle>()).unwrap();
+    let token = CString::new(instantiation_token(&TrackVehicle::default())).unwrap();
     // SAFETY: valid strings and callbacks that outlive the instance.
     unsafe {
         let c = fmi2Instantiate(name.as_ptr(), 1, token.as_ptr(), null(), cb, 0, 0);

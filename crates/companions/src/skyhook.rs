@@ -407,6 +407,17 @@ fn wrong_type() -> FmuError {
     FmuError::Model("a row was read as a type it is not".into())
 }
 
+/// The start values (fmi2Instantiate and fmi2Reset).
+impl Default for SkyhookController {
+    fn default() -> SkyhookController {
+        SkyhookController {
+            params: Params::default(),
+            inputs: Inputs::default(),
+            clock: Clock::default(),
+        }
+    }
+}
+
 impl FmuModel for SkyhookController {
     type Access = Access;
     type Saved = Clock;
@@ -434,17 +445,18 @@ impl FmuModel for SkyhookController {
         },
     };
 
-    fn table() -> &'static Table<Access> {
+    fn table(&self) -> &'static Table<Access> {
         static TABLE: std::sync::OnceLock<Table<Access>> = std::sync::OnceLock::new();
         TABLE.get_or_init(|| Table::new(ROWS.to_vec()))
     }
 
-    fn new() -> SkyhookController {
-        SkyhookController {
-            params: Params::default(),
-            inputs: Inputs::default(),
-            clock: Clock::default(),
-        }
+    /// Needs nothing from the resources: one definition, the start values.
+    fn instantiate(_resources: Option<&std::path::Path>) -> Result<SkyhookController, FmuError> {
+        Ok(SkyhookController::default())
+    }
+
+    fn reset(&self) -> SkyhookController {
+        SkyhookController::default()
     }
 
     fn exit_initialization(&mut self, _log: &dyn LogSink) -> Result<Status, FmuError> {
@@ -606,7 +618,7 @@ mod tests {
     }
 
     fn vr(name: &str) -> &'static Access {
-        let t = SkyhookController::table();
+        let t = SkyhookController::default().table();
         let (ty, vr) = t.lookup(name).unwrap();
         t.access(ty, vr).unwrap()
     }
@@ -624,7 +636,7 @@ mod tests {
 
     #[test]
     fn the_law_uses_the_absolute_velocity_over_each_wheelset() {
-        let mut m = SkyhookController::new();
+        let mut m = SkyhookController::default();
         m.set(vr("carbody.z_dot"), Value::Real(0.1));
         m.set(vr("carbody.psi_dot"), Value::Real(0.02));
         // z_1_dot = 0.1 - 4.5 x 0.02 = 0.01, z_2_dot = 0.1 + 4.5 x 0.02 = 0.19 m/s.
@@ -679,7 +691,7 @@ mod tests {
             0.5 * m * zd * zd + 0.5 * theta * psid * psid + 0.5 * s * (z1 * z1 + z2 * z2)
         };
         let run = |c_sky: f64| {
-            let mut ctl = SkyhookController::new();
+            let mut ctl = SkyhookController::default();
             ctl.set(vr("c_sky"), Value::Real(c_sky));
             ctl.exit_initialization(&Quiet).unwrap();
             let (mut z, mut zd, mut psi, mut psid) = (0.01, 0.0, 0.002, 0.0);
@@ -709,7 +721,7 @@ mod tests {
 
     #[test]
     fn the_directional_derivative_is_the_jacobian_of_the_law() {
-        let mut m = SkyhookController::new();
+        let mut m = SkyhookController::default();
         m.set(vr("c_ground"), Value::Real(5e3));
         m.set(vr("carbody.z_dot"), Value::Real(0.02));
         let names = [
@@ -753,7 +765,7 @@ mod tests {
         let names = ["vehicle.l1", "vehicle.l2", "c_sky", "c_ground", "F_max"];
         let forces = [vr("actuator1.F"), vr("actuator2.F")];
         for (f_max, saturated) in [(1e6, false), (100.0, true)] {
-            let mut m = SkyhookController::new();
+            let mut m = SkyhookController::default();
             m.params.f_max = f_max;
             m.params.c_ground = 5e3;
             m.inputs = Inputs {
@@ -797,7 +809,7 @@ mod tests {
 
     #[test]
     fn out_of_range_gains_are_refused_when_set() {
-        let m = SkyhookController::new();
+        let m = SkyhookController::default();
         let e = m.check(vr("c_sky"), Value::Real(-1.0)).unwrap_err();
         assert!(
             e.to_string().contains("c_sky = -1") && e.to_string().contains("0e0 to 1e7 [N.s/m]"),

@@ -1,7 +1,9 @@
-//! modelDescription.xml of any [`FmuModel`], generated from its variable table and
-//! [`ModelInfo`](crate::fmu::ModelInfo) (serde + quick-xml), the instantiation token (a 128-bit
-//! FNV-1a hash of the description itself with the token left out, so it changes whenever
-//! anything in the interface does) and the variables page of the documentation.
+//! modelDescription.xml of any [`FmuModel`] instance, generated from its variable table, its
+//! model name and description and the type's [`ModelInfo`](crate::fmu::ModelInfo) (serde +
+//! quick-xml), the instantiation token (a 128-bit FNV-1a hash of the description itself with
+//! the token left out, so it changes whenever anything in the interface does) and the variables
+//! page of the documentation. Everything takes an instance, not a type: one model type can have
+//! many definitions (configurations), each with its own description and token.
 
 use serde::Serialize;
 
@@ -13,11 +15,11 @@ struct Description {
     #[serde(rename = "@fmiVersion")]
     fmi_version: &'static str,
     #[serde(rename = "@modelName")]
-    model_name: &'static str,
+    model_name: String,
     #[serde(rename = "@guid")]
     guid: String,
     #[serde(rename = "@description")]
-    description: &'static str,
+    description: String,
     #[serde(rename = "@generationTool")]
     generation_tool: String,
     #[serde(rename = "@variableNamingConvention")]
@@ -204,11 +206,13 @@ struct Unknown {
 }
 
 /// The start value of every parameter and input (`None` for the others): what a freshly
-/// instantiated model reads, so the description cannot disagree with the instance.
-fn start_values<M: FmuModel>() -> Vec<Option<Value>> {
-    let mut model = M::new();
+/// instantiated model of `model`'s definition reads (its [`FmuModel::reset`], whatever was set
+/// on `model`), so the description cannot disagree with the instance.
+fn start_values<M: FmuModel>(model: &M) -> Vec<Option<Value>> {
+    let mut model = model.reset();
     let state = FmiState::Instantiated;
-    M::table()
+    model
+        .table()
         .rows()
         .iter()
         .map(|v| {
@@ -259,10 +263,10 @@ fn resolve<A: Copy>(table: &Table<A>, deps: &crate::fmu::Dependencies) -> Unknow
     }
 }
 
-fn build<M: FmuModel>(guid: String) -> Description {
+fn build<M: FmuModel>(model: &M, guid: String) -> Description {
     let info = &M::INFO;
-    let table = M::table();
-    let starts = start_values::<M>();
+    let table = model.table();
+    let starts = start_values(model);
     let mut scalars = Vec::with_capacity(table.rows().len());
     for (i, v) in table.rows().iter().enumerate() {
         let start = starts[i];
@@ -330,9 +334,9 @@ fn build<M: FmuModel>(guid: String) -> Description {
     }
     Description {
         fmi_version: "2.0",
-        model_name: info.identifier,
+        model_name: model.model_name(),
         guid,
-        description: info.description,
+        description: model.description(),
         generation_tool: format!("trackvehicle {} (Rust)", env!("CARGO_PKG_VERSION")),
         naming: "structured",
         event_indicators: 0,
@@ -421,24 +425,26 @@ fn token_of(text: &str) -> String {
     )
 }
 
-/// The instantiation token of `M` (the `guid` attribute), computed from its description; cached
-/// by [`FmuModel::token`].
-pub fn token_of_model<M: FmuModel>() -> String {
-    token_of(&serialize(&build::<M>(String::new())))
+/// The instantiation token of `model`'s definition (the `guid` attribute), computed from its
+/// description with the token left out; cached by [`FmuModel::token`].
+pub fn token_of_model<M: FmuModel>(model: &M) -> String {
+    token_of(&serialize(&build(model, String::new())))
 }
 
-/// The instantiation token of `M`.
-pub fn instantiation_token<M: FmuModel>() -> &'static str {
-    M::token()
+/// The instantiation token of `model` (what fmi2Instantiate expects as fmuGUID).
+pub fn instantiation_token<M: FmuModel>(model: &M) -> &'static str {
+    model.token()
 }
 
-/// modelDescription.xml of `M`.
-pub fn model_description<M: FmuModel>() -> String {
-    serialize(&build::<M>(M::token().to_string()))
+/// modelDescription.xml of `model`'s definition (start values are its definition's, not what
+/// was set on `model`).
+pub fn model_description<M: FmuModel>(model: &M) -> String {
+    serialize(&build(model, model.token().to_string()))
 }
 
-/// The variable table of `M` for readers (docs/variables.md for TrackVehicle).
-pub fn variables_markdown<M: FmuModel>() -> String {
+/// The variable table of `model`'s definition for readers (docs/variables.md for
+/// TrackVehicle).
+pub fn variables_markdown<M: FmuModel>(model: &M) -> String {
     let info = &M::INFO;
     let docs = &info.docs;
     let mut s = format!(
@@ -449,10 +455,14 @@ pub fn variables_markdown<M: FmuModel>() -> String {
          are numbered per type in table order.\n\n\
          | name | type, value reference | causality | unit (display) | start | description |\n\
          |---|---|---|---|---|---|\n",
-        info.identifier, docs.table_source, docs.command, docs.page, docs.conventions
+        model.model_name(),
+        docs.table_source,
+        docs.command,
+        docs.page,
+        docs.conventions
     );
-    let table = M::table();
-    let starts = start_values::<M>();
+    let table = model.table();
+    let starts = start_values(model);
     for (i, v) in table.rows().iter().enumerate() {
         let unit = match (v.unit, v.display_unit) {
             (Some(u), Some(d)) => format!("{u} ({d})"),
@@ -477,7 +487,7 @@ pub fn variables_markdown<M: FmuModel>() -> String {
     s += &format!(
         "\nInstantiation token: `{}` (derived from the description; it changes whenever the \
          interface does).\n",
-        M::token()
+        model.token()
     );
     s
 }

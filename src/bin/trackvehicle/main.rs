@@ -709,11 +709,15 @@ fn run(command: Command) -> Result<(), Failure> {
             csv.as_deref(),
         ),
         Command::ModelDescription { model } => {
-            print!("{}", (entry(&model).model_description)());
+            let xml =
+                (entry(&model).model_description)().or_else(|e| fail(format!("{model}: {e}")))?;
+            print!("{xml}");
             Ok(())
         }
         Command::Variables { model } => {
-            print!("{}", (entry(&model).variables_markdown)());
+            let page =
+                (entry(&model).variables_markdown)().or_else(|e| fail(format!("{model}: {e}")))?;
+            print!("{page}");
             Ok(())
         }
         Command::Fmus => {

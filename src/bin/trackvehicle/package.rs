@@ -43,11 +43,9 @@ pub fn write_fmu(entry: &Entry, root: &Path, binary: &Path, out: &Path) -> Resul
     let io = |what: &str, e: &dyn std::fmt::Display| format!("{what}: {e}");
     let library = std::fs::read(binary).map_err(|e| io(&binary.display().to_string(), &e))?;
     let template = root.join(entry.template);
+    let description = (entry.model_description)().map_err(|e| io(entry.identifier, &e))?;
     let mut members = vec![
-        (
-            "modelDescription.xml".to_string(),
-            (entry.model_description)().into_bytes(),
-        ),
+        ("modelDescription.xml".to_string(), description.into_bytes()),
         (format!("binaries/linux64/{}.so", entry.identifier), library),
     ];
     for (name, path) in

@@ -268,6 +268,18 @@ fn wrong_type() -> FmuError {
     FmuError::Model("a row was read as a type it is not".into())
 }
 
+/// The start values (fmi2Instantiate and fmi2Reset).
+impl Default for TrackIrregularity {
+    fn default() -> TrackIrregularity {
+        TrackIrregularity {
+            params: Params::default(),
+            built: None,
+            clock: Clock::default(),
+            contacts: [Contact::new(START[0]), Contact::new(START[1])],
+        }
+    }
+}
+
 impl FmuModel for TrackIrregularity {
     type Access = Access;
     type Saved = (Clock, [Contact; 2]);
@@ -296,18 +308,18 @@ impl FmuModel for TrackIrregularity {
         },
     };
 
-    fn table() -> &'static Table<Access> {
+    fn table(&self) -> &'static Table<Access> {
         static TABLE: std::sync::OnceLock<Table<Access>> = std::sync::OnceLock::new();
         TABLE.get_or_init(|| Table::new(ROWS.to_vec()))
     }
 
-    fn new() -> TrackIrregularity {
-        TrackIrregularity {
-            params: Params::default(),
-            built: None,
-            clock: Clock::default(),
-            contacts: [Contact::new(START[0]), Contact::new(START[1])],
-        }
+    /// Needs nothing from the resources: one definition, the start values.
+    fn instantiate(_resources: Option<&std::path::Path>) -> Result<TrackIrregularity, FmuError> {
+        Ok(TrackIrregularity::default())
+    }
+
+    fn reset(&self) -> TrackIrregularity {
+        TrackIrregularity::default()
     }
 
     fn exit_initialization(&mut self, log: &dyn LogSink) -> Result<Status, FmuError> {

@@ -14,7 +14,7 @@ impl LogSink for Quiet {
 }
 
 fn row(name: &str) -> Access {
-    let t = TrackIrregularity::table();
+    let t = TrackIrregularity::default().table();
     let (ty, vr) = t.lookup(name).unwrap();
     *t.access(ty, vr).unwrap()
 }
@@ -33,7 +33,7 @@ fn set(m: &mut TrackIrregularity, name: &str, x: f64) {
 /// A sinusoid of 10 m wavelength (r' is non-zero almost everywhere), initialised, and its
 /// profile.
 fn sinusoid() -> (TrackIrregularity, Profile) {
-    let mut m = TrackIrregularity::new();
+    let mut m = TrackIrregularity::default();
     m.set(&row("profile.kind"), Value::Integer(3));
     set(&mut m, "sinusoid.wavelength", 10.0);
     m.exit_initialization(&Quiet).unwrap();
@@ -43,7 +43,7 @@ fn sinusoid() -> (TrackIrregularity, Profile) {
 
 #[test]
 fn each_output_is_the_profile_under_its_own_contact_point() {
-    let mut m = TrackIrregularity::new();
+    let mut m = TrackIrregularity::default();
     m.exit_initialization(&Quiet).unwrap();
     // The default cosine dip: depth 1 mm over [20, 25] m, deepest at 22.5 m.
     set(&mut m, "contact1.x", 22.5);
@@ -187,7 +187,7 @@ fn invalid_parameters_are_refused_naming_them_and_what_is_allowed() {
         ),
     ];
     for (name, value, also, allowed) in cases {
-        let mut m = TrackIrregularity::new();
+        let mut m = TrackIrregularity::default();
         if let Some((n, v)) = also {
             m.set(&row(n), v);
         }
@@ -244,7 +244,7 @@ fn a_saved_state_round_trips_through_its_bytes_and_continues_identically() {
 /// length = 1e-300 was accepted and its rates were Inf after fmi2OK).
 #[test]
 fn values_beyond_the_ranges_are_refused_with_the_range() {
-    let m = TrackIrregularity::new();
+    let m = TrackIrregularity::default();
     for (name, x) in [
         ("profile.depth", 1e300),
         ("profile.length", 1e-300),
@@ -260,7 +260,7 @@ fn values_beyond_the_ranges_are_refused_with_the_range() {
         .unwrap_err()
         .to_string();
     assert!(e.contains("contact1.x = 1e300"), "{e}");
-    let mut m = TrackIrregularity::new();
+    let mut m = TrackIrregularity::default();
     let e = m
         .set_input_derivatives(&[row("contact1.x")], &[1], &[1e300])
         .unwrap_err()

@@ -20,6 +20,7 @@ use super::boundary::{
     register_state, slice, slice_mut, state_copy, with_instance,
 };
 use super::instance::{log_refusal, Callbacks, Failure, Instance, Success};
+use super::resources::resource_directory;
 use super::snapshot::Snapshot;
 use super::state::Func;
 use crate::fmu::{FmiState, FmuModel, Value};
@@ -38,6 +39,7 @@ pub unsafe fn instantiate<M: FmuModel>(
     instanceName: fmi2String,
     fmuType: fmi2Type,
     fmuGUID: fmi2String,
+    fmuResourceLocation: fmi2String,
     functions: *const fmi2CallbackFunctions,
     loggingOn: fmi2Boolean,
 ) -> fmi2Component {
@@ -74,10 +76,19 @@ pub unsafe fn instantiate<M: FmuModel>(
         let Some(token) = token else {
             return refuse("fmuGUID is a null pointer".into());
         };
-        if token != M::token() {
+        // SAFETY: null or a NUL-terminated string.
+        let location = unsafe { c_str(fmuResourceLocation) };
+        let resources = location.and_then(|s| resource_directory(&s.to_string_lossy()));
+        // The model first, then the token: the token is that of the definition the model read
+        // from the resources (the same binary serves every configuration).
+        let model = match M::instantiate(resources.as_deref()) {
+            Ok(model) => model,
+            Err(e) => return refuse(e.to_string()),
+        };
+        let ours = model.token();
+        if token != ours {
             return refuse(format!(
-                "fmuGUID = {token:?} does not match this FMU's instantiation token {} (a modelDescription.xml from another build?)",
-                M::token()
+                "fmuGUID = {token:?} does not match this FMU's instantiation token {ours} (a modelDescription.xml from another build?)"
             ));
         }
         // SAFETY: checked non-null above.
@@ -89,6 +100,7 @@ pub unsafe fn instantiate<M: FmuModel>(
                 environment: f.componentEnvironment,
             },
             loggingOn != 0,
+            model,
         );
         match register_instance(instance) {
             Some(c) => c,
@@ -424,10 +436,10 @@ pub unsafe fn de_serialize_fmu_state<M: FmuModel>(
         c,
         "fmi2DeSerializeFMUstate",
         Func::DeSerializeFmuState,
-        |_| {
+        |inst| {
             // SAFETY: `size` bytes (module docs).
             let bytes = unsafe { slice(serializedState as *const u8, size, "serializedState") }?;
-            let snapshot = Snapshot::<M>::deserialize(bytes).map_err(Failure)?;
+            let snapshot = Snapshot::<M>::deserialize(bytes, inst.model()).map_err(Failure)?;
             if FMUstate.is_null() {
                 return Err(Failure(
                     "fmi2DeSerializeFMUstate: FMUstate is a null pointer".into(),

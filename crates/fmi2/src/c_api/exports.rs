@@ -60,7 +60,7 @@ macro_rules! fmi2_exports {
                 instanceName: fmi2String,
                 fmuType: fmi2Type,
                 fmuGUID: fmi2String,
-                _fmuResourceLocation: fmi2String,
+                fmuResourceLocation: fmi2String,
                 functions: *const fmi2CallbackFunctions,
                 _visible: fmi2Boolean,
                 loggingOn: fmi2Boolean,
@@ -72,6 +72,7 @@ macro_rules! fmi2_exports {
                         instanceName,
                         fmuType,
                         fmuGUID,
+                        fmuResourceLocation,
                         functions,
                         loggingOn,
                     )

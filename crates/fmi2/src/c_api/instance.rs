@@ -17,8 +17,8 @@ use super::bindings::{
 use super::snapshot::Snapshot;
 use super::state::Func;
 use crate::fmu::{
-    Causality, FmiState, FmuError, FmuModel, LogSink, ScalarType, Status, Value, Variable, LOG_ALL,
-    LOG_ERROR, LOG_WARNING,
+    Causality, FmiState, FmuError, FmuModel, LogSink, ScalarType, Status, Table, Value, Variable,
+    LOG_ALL, LOG_ERROR, LOG_WARNING,
 };
 
 /// A call that did not succeed: the message the logger receives.
@@ -143,6 +143,9 @@ pub struct Instance<M: FmuModel> {
     start_time: f64,
     stop_time: Option<f64>,
     model: M,
+    /// The model's table (its definition's, the same over fmi2Reset), kept here because every
+    /// get and set resolves value references in it.
+    table: &'static Table<M::Access>,
     /// The last list of Real value references read and the accessor of each: masters read
     /// the same outputs every step.
     plan: ReadPlan<M::Access>,
@@ -169,8 +172,69 @@ fn function(get: bool, ty: ScalarType) -> &'static str {
     }
 }
 
+/// The variable of type `ty` with value reference `vr` in `table`, or why there is none.
+fn find<A: Copy>(table: &Table<A>, ty: ScalarType, vr: u32) -> Result<&Variable<A>, String> {
+    table.get(ty, vr).ok_or_else(|| match table.count(ty) {
+        0 => format!(
+            "unknown value reference {vr}; this FMU has no {} variables",
+            ty.as_str()
+        ),
+        n => format!(
+            "unknown value reference {vr} of type {ty}; the {ty} variables have value references 0 to {}",
+            n - 1,
+            ty = ty.as_str()
+        ),
+    })
+}
+
+/// The accessors of `vrs` in `table` (every one checked before anything is read).
+fn resolve<A: Copy>(table: &Table<A>, ty: ScalarType, vrs: &[u32]) -> Result<Vec<A>, Failure> {
+    vrs.iter()
+        .map(|&vr| match table.access(ty, vr) {
+            Some(a) => Ok(*a),
+            None => Err(Failure(format!(
+                "{}: {}",
+                function(true, ty),
+                find(table, ty, vr).err().unwrap_or_default()
+            ))),
+        })
+        .collect()
+}
+
+/// The accessors of the Real value references `vrs` in `table` into `rows`, each of which must
+/// be of `causality`; else "{name}: <variable> (value reference <vr>) is <its causality><why>".
+fn resolve_causal<A: Copy>(
+    table: &Table<A>,
+    name: &str,
+    vrs: &[u32],
+    causalities: &[Causality],
+    why: &str,
+    rows: &mut Vec<A>,
+) -> Result<(), Failure> {
+    for &vr in vrs {
+        match table.get(ScalarType::Real, vr) {
+            Some(v) if causalities.contains(&v.causality) => rows.push(v.access),
+            Some(v) => {
+                return Err(Failure(format!(
+                    "{name}: {} (value reference {vr}) is {}{why}",
+                    v.name,
+                    v.causality.with_article()
+                )))
+            }
+            None => {
+                return Err(Failure(format!(
+                    "{name}: {}",
+                    find(table, ScalarType::Real, vr).err().unwrap_or_default()
+                )))
+            }
+        }
+    }
+    Ok(())
+}
+
 impl<M: FmuModel> Instance<M> {
-    pub fn new(name: &str, callbacks: Callbacks, logging_on: bool) -> Instance<M> {
+    /// An instance of `model` (built by [`FmuModel::instantiate`]) in state Instantiated.
+    pub fn new(name: &str, callbacks: Callbacks, logging_on: bool, model: M) -> Instance<M> {
         Instance {
             name: c_string(name),
             callbacks,
@@ -178,13 +242,24 @@ impl<M: FmuModel> Instance<M> {
             state: FmiState::Instantiated,
             start_time: 0.0,
             stop_time: None,
-            model: M::new(),
+            table: model.table(),
+            model,
             plan: ReadPlan {
                 vrs: Vec::new(),
                 rows: Vec::new(),
             },
             derivative_rows: Vec::new(),
         }
+    }
+
+    /// The instance's model.
+    pub fn model(&self) -> &M {
+        &self.model
+    }
+
+    /// The instance's variable table (its definition's).
+    pub fn table(&self) -> &'static Table<M::Access> {
+        self.table
     }
 
     fn sink(&self) -> Sink<'_> {
@@ -280,10 +355,12 @@ impl<M: FmuModel> Instance<M> {
         Ok(Success::Ok)
     }
 
-    /// fmi2Reset: start values, state Instantiated; logging settings stay.
+    /// fmi2Reset: start values, state Instantiated; the definition (table, token) and the
+    /// logging settings stay.
     pub fn reset(&mut self) -> Outcome {
         self.state = FmiState::Instantiated;
-        self.model = M::new();
+        self.model = self.model.reset();
+        self.table = self.model.table();
         self.start_time = 0.0;
         self.stop_time = None;
         Ok(Success::Ok)
@@ -294,71 +371,10 @@ impl<M: FmuModel> Instance<M> {
         self.start_time + self.model.elapsed()
     }
 
-    /// The variable of type `ty` with value reference `vr`, or why there is none.
-    fn find(ty: ScalarType, vr: u32) -> Result<&'static Variable<M::Access>, String> {
-        let table = M::table();
-        table.get(ty, vr).ok_or_else(|| match table.count(ty) {
-            0 => format!(
-                "unknown value reference {vr}; this FMU has no {} variables",
-                ty.as_str()
-            ),
-            n => format!(
-                "unknown value reference {vr} of type {ty}; the {ty} variables have value references 0 to {}",
-                n - 1,
-                ty = ty.as_str()
-            ),
-        })
-    }
-
-    /// The accessors of `vrs` (every one checked before anything is read).
-    fn resolve(ty: ScalarType, vrs: &[u32]) -> Result<Vec<M::Access>, Failure> {
-        let table = M::table();
-        vrs.iter()
-            .map(|&vr| match table.access(ty, vr) {
-                Some(a) => Ok(*a),
-                None => Err(Failure(format!(
-                    "{}: {}",
-                    function(true, ty),
-                    Self::find(ty, vr).err().unwrap_or_default()
-                ))),
-            })
-            .collect()
-    }
-
-    /// The accessors of the Real value references `vrs` into `rows`, each of which must be of
-    /// `causality`; else "{name}: <variable> (value reference <vr>) is <its causality><why>".
-    fn resolve_causal(
-        name: &str,
-        vrs: &[u32],
-        causalities: &[Causality],
-        why: &str,
-        rows: &mut Vec<M::Access>,
-    ) -> Result<(), Failure> {
-        for &vr in vrs {
-            match M::table().get(ScalarType::Real, vr) {
-                Some(v) if causalities.contains(&v.causality) => rows.push(v.access),
-                Some(v) => {
-                    return Err(Failure(format!(
-                        "{name}: {} (value reference {vr}) is {}{why}",
-                        v.name,
-                        v.causality.with_article()
-                    )))
-                }
-                None => {
-                    return Err(Failure(format!(
-                        "{name}: {}",
-                        Self::find(ScalarType::Real, vr).err().unwrap_or_default()
-                    )))
-                }
-            }
-        }
-        Ok(())
-    }
-
     /// fmi2GetReal: `out[i]` for value reference `vrs[i]`.
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Outcome {
         if self.plan.vrs != vrs {
-            let rows = Self::resolve(ScalarType::Real, vrs)?;
+            let rows = resolve(self.table, ScalarType::Real, vrs)?;
             self.plan = ReadPlan {
                 vrs: vrs.to_vec(),
                 rows,
@@ -370,21 +386,21 @@ impl<M: FmuModel> Instance<M> {
 
     /// fmi2GetInteger.
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Outcome {
-        let rows = Self::resolve(ScalarType::Integer, vrs)?;
+        let rows = resolve(self.table, ScalarType::Integer, vrs)?;
         self.model.get_integer(self.state, &rows, out)?;
         Ok(Success::Ok)
     }
 
     /// fmi2GetBoolean (the model's bools; the caller writes fmi2Boolean).
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Outcome {
-        let rows = Self::resolve(ScalarType::Boolean, vrs)?;
+        let rows = resolve(self.table, ScalarType::Boolean, vrs)?;
         self.model.get_boolean(self.state, &rows, out)?;
         Ok(Success::Ok)
     }
 
     /// Why `vr` of type `ty` cannot be set to `value` now, if it cannot.
     fn refusal(&self, ty: ScalarType, vr: u32, value: Value) -> Option<String> {
-        let table = M::table();
+        let table = self.table;
         let settable = table.has_settable(ty);
         let v = match table.get(ty, vr) {
             Some(v) => v,
@@ -394,7 +410,7 @@ impl<M: FmuModel> Instance<M> {
                     ty.as_str()
                 ))
             }
-            None => return Self::find(ty, vr).err(),
+            None => return find(table, ty, vr).err(),
         };
         if !v.settable() {
             let which = [Causality::Parameter, Causality::Input]
@@ -447,7 +463,7 @@ impl<M: FmuModel> Instance<M> {
         };
         let ty = values(0).ty();
         let name = function(false, ty);
-        if !M::table().has_settable(ty) {
+        if !self.table.has_settable(ty) {
             // Nothing of this type is settable: the first value reference says why.
             let why = self.refusal(ty, *first, values(0)).unwrap_or_default();
             return Err(Failure(format!("{name}: {why}")));
@@ -457,7 +473,7 @@ impl<M: FmuModel> Instance<M> {
                 return Err(Failure(format!("{name}: {why}")));
             }
         }
-        let table = M::table();
+        let table = self.table;
         for (i, &vr) in vrs.iter().enumerate() {
             if let Some(access) = table.access(ty, vr) {
                 self.model.set(access, values(i));
@@ -527,7 +543,7 @@ impl<M: FmuModel> Instance<M> {
 
     /// The values of every row of `causality`, in table order.
     fn values_of(&mut self, causality: Causality) -> Result<Vec<Value>, Failure> {
-        let table = M::table();
+        let table = self.table;
         let mut values = Vec::new();
         for v in table.rows().iter().filter(|v| v.causality == causality) {
             let rows = [v.access];
@@ -555,6 +571,7 @@ impl<M: FmuModel> Instance<M> {
     /// The state for fmi2GetFMUstate.
     pub fn snapshot(&mut self) -> Result<Snapshot<M>, Failure> {
         Ok(Snapshot {
+            token: self.model.token(),
             state: self.state,
             parameters: self.values_of(Causality::Parameter)?,
             start_time: self.start_time,
@@ -565,10 +582,19 @@ impl<M: FmuModel> Instance<M> {
     }
 
     /// fmi2SetFMUstate: takes over the snapshot's parameters, inputs, times and the model's
-    /// part of it. If the model refuses its part, the instance goes to the Error state with the
+    /// part of it; a snapshot of another definition is refused. If the model refuses its part, the instance goes to the Error state with the
     /// parameters and inputs of the snapshot; a later fmi2SetFMUstate or fmi2Reset recovers.
     pub fn restore(&mut self, snap: &Snapshot<M>) -> Outcome {
-        let table = M::table();
+        // A state of another definition (the same binary, another configuration) has other
+        // rows: refused before anything is set.
+        let token = self.model.token();
+        if snap.token != token {
+            return Err(Failure(format!(
+                "fmi2SetFMUstate: the state belongs to another model (token {}; this instance is {token})",
+                snap.token
+            )));
+        }
+        let table = self.table;
         let rows_of = |c| table.rows().iter().filter(move |v| v.causality == c);
         // The model's own checks of every value (a deserialised state passed only its
         // checksum and finiteness), before anything is set.
@@ -609,7 +635,7 @@ impl<M: FmuModel> Instance<M> {
         let Some(first) = vrs.first() else {
             return Ok(Success::Ok);
         };
-        let table = M::table();
+        let table = self.table;
         let name = "fmi2SetRealInputDerivatives";
         if !M::INFO.can_interpolate_inputs {
             if table.rows().iter().all(|v| v.causality != Causality::Input) {
@@ -628,7 +654,14 @@ impl<M: FmuModel> Instance<M> {
         }
         let mut rows = std::mem::take(&mut self.derivative_rows);
         rows.clear();
-        Self::resolve_causal(name, vrs, &[Causality::Input], ", not an input", &mut rows)?;
+        resolve_causal(
+            self.table,
+            name,
+            vrs,
+            &[Causality::Input],
+            ", not an input",
+            &mut rows,
+        )?;
         if let Some((i, x)) = values.iter().enumerate().find(|(_, x)| !x.is_finite()) {
             return Err(Failure(format!(
                 "{name}: the derivative of order {} of value reference {} is {x}; allowed is a finite number",
@@ -659,7 +692,8 @@ impl<M: FmuModel> Instance<M> {
             return Err(Failure(format!("{name} is not supported")));
         }
         let mut rows = Vec::with_capacity(vrs.len());
-        Self::resolve_causal(
+        resolve_causal(
+            self.table,
             name,
             vrs,
             &[Causality::Output],
@@ -710,8 +744,15 @@ impl<M: FmuModel> Instance<M> {
             Vec::with_capacity(unknowns.len()),
             Vec::with_capacity(knowns.len()),
         );
-        Self::resolve_causal(name, unknowns, &[Causality::Output], why, &mut u)?;
-        Self::resolve_causal(name, knowns, knowns_may_be, why, &mut k)?;
+        resolve_causal(
+            self.table,
+            name,
+            unknowns,
+            &[Causality::Output],
+            why,
+            &mut u,
+        )?;
+        resolve_causal(self.table, name, knowns, knowns_may_be, why, &mut k)?;
         if let Some(x) = dv_known.iter().find(|x| !x.is_finite()) {
             return Err(Failure(format!(
                 "{name}: a seed dvKnown is {x}; allowed is a finite number"

@@ -5,6 +5,8 @@
 //! - [`state`]: the state machine as one table of allowed calls;
 //! - [`instance`]: an instance of a model, its logger and its operations (safe Rust);
 //! - [`snapshot`]: FMU states and their versioned, checksummed serialised form;
+//! - [`resources`]: fmuResourceLocation as a local directory, for models that read their
+//!   definition from the FMU's resources;
 //! - `boundary`: the guarded shape of every export, the registries, pointer and slice helpers;
 //! - `calls`: the body of every `fmi2*` function, generic over the model;
 //! - `exports`: [`fmi2_exports!`](crate::fmi2_exports), the `#[no_mangle]` functions of one
@@ -16,6 +18,7 @@ mod boundary;
 pub mod calls;
 mod exports;
 pub mod instance;
+pub mod resources;
 pub mod snapshot;
 pub mod state;
 

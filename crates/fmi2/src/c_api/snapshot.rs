@@ -18,17 +18,21 @@
 //! | CRC-32 (IEEE, zlib's) of everything before it, u32 LE
 //! ```
 //!
-//! Bytes from another model (magic, token), an older or newer format (version), a truncated or
-//! corrupted blob (length, checksum), and a well-formed blob no instance can have (the
-//! parameters and inputs not those of the table, values out of range, FmuModel::check_saved)
-//! are refused with a message.
+//! Bytes from another model or from another definition of this one (magic, token), an older or
+//! newer format (version), a truncated or corrupted blob (length, checksum), and a well-formed
+//! blob no instance can have (the parameters and inputs not those of the table, values out of
+//! range, FmuModel::check_saved) are refused with a message.
 
 use serde::{Deserialize, Serialize};
 
-use crate::fmu::{Causality, FmiState, FmuModel, ScalarType, Value};
+use crate::fmu::{Causality, FmiState, FmuModel, ScalarType, Table, Value};
 
 /// Everything that determines an instance's future.
 pub struct Snapshot<M: FmuModel> {
+    /// The instantiation token of the instance that wrote it: its definition. An instance of
+    /// another definition (another configuration, through the same binary) refuses the state,
+    /// whether it is restored in memory or deserialised.
+    pub token: &'static str,
     pub state: FmiState,
     /// Every parameter, in table order.
     pub parameters: Vec<Value>,
@@ -42,6 +46,7 @@ pub struct Snapshot<M: FmuModel> {
 impl<M: FmuModel> Clone for Snapshot<M> {
     fn clone(&self) -> Self {
         Snapshot {
+            token: self.token,
             state: self.state,
             parameters: self.parameters.clone(),
             start_time: self.start_time,
@@ -75,14 +80,18 @@ const HEADER: usize = 12;
 /// The trailing CRC-32.
 const CHECKSUM: usize = 4;
 
-/// Whether `values` are those of the rows of `causality`: as many, of their types, Reals
-/// finite (what fmi2SetReal refuses cannot be in a state either).
-fn check_values<M: FmuModel>(values: &[Value], causality: Causality) -> Result<(), String> {
+/// Whether `values` are those of the rows of `causality` in `table`: as many, of their types,
+/// Reals finite (what fmi2SetReal refuses cannot be in a state either).
+fn check_values<A: Copy>(
+    table: &Table<A>,
+    values: &[Value],
+    causality: Causality,
+) -> Result<(), String> {
     let what = match causality {
         Causality::Input => "input",
         _ => "parameter",
     };
-    let rows: Vec<_> = M::table()
+    let rows: Vec<_> = table
         .rows()
         .iter()
         .filter(|v| v.causality == causality)
@@ -116,7 +125,7 @@ fn check_values<M: FmuModel>(values: &[Value], causality: Causality) -> Result<(
 impl<M: FmuModel> Snapshot<M> {
     pub fn serialize(&self) -> Vec<u8> {
         let body = Body {
-            token: M::token().to_string(),
+            token: self.token.to_string(),
             state: self.state as u8,
             parameters: self.parameters.clone(),
             start_time: self.start_time,
@@ -134,11 +143,13 @@ impl<M: FmuModel> Snapshot<M> {
         bytes
     }
 
-    pub fn deserialize(bytes: &[u8]) -> Result<Snapshot<M>, String> {
-        Self::parse(bytes).map_err(|why| format!("fmi2DeSerializeFMUstate: {why}"))
+    /// The state serialised in `bytes`, for an instance of `model`'s definition (its token and
+    /// table), or why it cannot be one.
+    pub fn deserialize(bytes: &[u8], model: &M) -> Result<Snapshot<M>, String> {
+        Self::parse(bytes, model).map_err(|why| format!("fmi2DeSerializeFMUstate: {why}"))
     }
 
-    fn parse(bytes: &[u8]) -> Result<Snapshot<M>, String> {
+    fn parse(bytes: &[u8], model: &M) -> Result<Snapshot<M>, String> {
         let info = &M::INFO;
         if bytes.len() < HEADER + 1 + CHECKSUM {
             return Err(format!(
@@ -161,11 +172,11 @@ impl<M: FmuModel> Snapshot<M> {
         let malformed = |e: postcard::Error| format!("the state is malformed ({e})");
         // The token first: another model's state is named as such even if corrupted (a token
         // that cannot be read is a corruption the checksum names).
+        let ours = model.token();
         if let Ok((token, _)) = postcard::take_from_bytes::<&str>(body) {
-            if token != M::token() {
+            if token != ours {
                 return Err(format!(
-                    "the state belongs to another model (token {token}; this FMU is {})",
-                    M::token()
+                    "the state belongs to another model (token {token}; this FMU is {ours})"
                 ));
             }
         }
@@ -178,13 +189,15 @@ impl<M: FmuModel> Snapshot<M> {
         }
         let state = FmiState::from_byte(body.state)
             .ok_or_else(|| format!("invalid FMI state {} in the state", body.state))?;
-        check_values::<M>(&body.parameters, Causality::Parameter)?;
-        check_values::<M>(&body.inputs, Causality::Input)?;
+        let table = model.table();
+        check_values(table, &body.parameters, Causality::Parameter)?;
+        check_values(table, &body.inputs, Causality::Input)?;
         if !body.start_time.is_finite() || body.stop_time.is_some_and(|t| !t.is_finite()) {
             return Err("the start or stop time is not finite".into());
         }
         M::check_saved(state, &body.saved)?;
         Ok(Snapshot {
+            token: ours,
             state,
             parameters: body.parameters,
             start_time: body.start_time,

@@ -8,9 +8,15 @@
 //!
 //! `src/c_api/` turns one `FmuModel` into the `fmi2*` functions of a shared library (state
 //! machine, guards, registries, snapshot framing, logger, time and communication-point checks,
-//! value-reference checks); `crates/fmi2/src/description.rs` turns its table into modelDescription.xml and
-//! the instantiation token. A model writes none of that: it says what its variables are and
-//! how they are read, written, initialised, stepped and saved.
+//! value-reference checks); `crates/fmi2/src/description.rs` turns an instance's table into
+//! modelDescription.xml and the instantiation token. A model writes none of that: it says what
+//! its variables are and how they are read, written, initialised, stepped and saved.
+//!
+//! **Per instance.** The table, the model name and the token belong to an instance, not to the
+//! model type: one binary can serve many definitions (a vehicle configuration shipped in the
+//! FMU's resources, read by [`FmuModel::instantiate`]), each with its own variables. What stays
+//! per type is [`FmuModel::INFO`]: the binary's identifier, log categories, capabilities and
+//! the FMU-state format.
 
 pub mod clock;
 pub mod state;
@@ -25,9 +31,11 @@ pub use table::{
 
 /// What a model is, for modelDescription.xml, the logger and FMU states.
 pub struct ModelInfo {
-    /// modelName and modelIdentifier (the binary's name).
+    /// modelIdentifier (the binary's name), and the modelName of a model that does not name
+    /// each definition ([`FmuModel::model_name`]).
     pub identifier: &'static str,
-    /// The description attribute.
+    /// The description attribute, unless the model says one per definition
+    /// ([`FmuModel::description`]).
     pub description: &'static str,
     /// Log categories (name, description). The first three are the glue's: logStatusWarning,
     /// logStatusError, logAll, in that order; the model's own follow.
@@ -129,11 +137,44 @@ pub trait FmuModel: Sized + Send + 'static {
     /// What the model is.
     const INFO: ModelInfo;
 
-    /// The variable table, built once (each model keeps it in its own static).
-    fn table() -> &'static Table<Self::Access>;
+    /// fmi2Instantiate: a model with every start value, built from what the FMU ships in
+    /// `resources` (the directory of fmuResourceLocation; `None` when the master passed no
+    /// usable `file:` URI). A model that needs nothing from there ignores it; one that reads
+    /// its definition (a vehicle configuration) refuses a missing or invalid one with what is
+    /// wrong, which the glue logs before returning NULL.
+    fn instantiate(resources: Option<&std::path::Path>) -> Result<Self, FmuError>;
 
-    /// A model with every start value: at fmi2Instantiate and fmi2Reset.
-    fn new() -> Self;
+    /// fmi2Reset: a model with every start value and the same definition as `self` (the same
+    /// table, name and token), without reading the resources again.
+    fn reset(&self) -> Self;
+
+    /// The variable table of this instance. Each definition's table lives for the rest of the
+    /// process (a model without a definition keeps its one table in a static; a configured one
+    /// interns one leaked table per distinct definition), so that the glue can hold rows while
+    /// it calls the model.
+    fn table(&self) -> &'static Table<Self::Access>;
+
+    /// The modelName attribute of modelDescription.xml. The modelIdentifier stays
+    /// [`ModelInfo::identifier`] (the binary's name, the same for every definition); a
+    /// configured model names its configuration here.
+    fn model_name(&self) -> String {
+        Self::INFO.identifier.to_string()
+    }
+
+    /// The description attribute of modelDescription.xml.
+    fn description(&self) -> String {
+        Self::INFO.description.to_string()
+    }
+
+    /// The instantiation token (the guid attribute): derived from this instance's model
+    /// description, so two definitions have two tokens, and computed once per table (the
+    /// description of an instance is a function of its definition, and a definition has one
+    /// table). fmi2Instantiate compares the master's GUID with it, and an FMU state carries it,
+    /// so that a state of one definition is refused by an instance of another.
+    fn token(&self) -> &'static str {
+        self.table()
+            .token(|| crate::description::token_of_model(self))
+    }
 
     /// fmi2ExitInitializationMode: check the parameters and prepare stepping (solve).
     fn exit_initialization(&mut self, log: &dyn LogSink) -> Result<Status, FmuError>;
@@ -240,11 +281,6 @@ pub trait FmuModel: Sized + Send + 'static {
             function: "fmi2GetDirectionalDerivative",
             why: "providesDirectionalDerivative = false".into(),
         })
-    }
-
-    /// The instantiation token: derived from the model description.
-    fn token() -> &'static str {
-        Self::table().token(crate::description::token_of_model::<Self>)
     }
 }
 
