@@ -18,6 +18,7 @@
 #![allow(clippy::needless_range_loop)]
 
 pub use trackvehicle_companions as companions;
+pub use trackvehicle_configured as configured;
 pub use trackvehicle_fmi2::{description, fmu};
 pub use trackvehicle_model as model;
 

@@ -285,10 +285,11 @@ fn frf_writes_log_spaced_exact_and_model_columns() {
 
 /// `--config` (issue 10's interface): the paper's wagon from configs/wagon.json gives today's
 /// output to the byte, for modes, simulate and frf; the track and speed still come from
-/// --params; a vehicle given twice, an invalid configuration and a vehicle the model cannot
-/// solve yet are refused with what to change.
+/// --params; any other configuration simulates its free response; a vehicle given twice, an
+/// invalid configuration and the forced response of a configuration other than the wagon are
+/// refused with what to change.
 #[test]
-fn config_gives_the_wagon_and_refuses_what_cannot_be_solved_yet() {
+fn config_gives_the_wagon_and_the_free_response_of_others() {
     let repo = env!("CARGO_MANIFEST_DIR");
     let wagon = format!("{repo}/configs/wagon.json");
     let run = |args: &[&str]| bin().args(args).output().unwrap();
@@ -355,17 +356,41 @@ fn config_gives_the_wagon_and_refuses_what_cannot_be_solved_yet() {
             assert!(err.contains(n), "{args:?}: {err}");
         }
     };
+    // Other configurations: the free response (every channel of the configuration), but no
+    // forced response yet.
     let coach = format!("{repo}/configs/coach.json");
+    assert!(
+        run(&["simulate", "--config", &coach, "--t-end", "0.1", "--dt", "0.01", "--csv", &a,])
+            .status
+            .success()
+    );
+    let header = std::fs::read_to_string(&a).unwrap();
+    let header = header.lines().next().unwrap();
+    for name in [
+        "time",
+        "coach.bogie1.z",
+        "coach.wheelset3.Z_dot",
+        "contact4.F",
+    ] {
+        assert!(header.split(',').any(|h| h == name), "{name} in {header}");
+    }
     refused(
         &[
-            "simulate", "--config", &coach, "--t-end", "0.1", "--dt", "0.01", "--csv", &a,
+            "frf",
+            "--config",
+            &coach,
+            "--input",
+            "irregularity1.r",
+            "--output",
+            "contact1.F",
+            "--f-min",
+            "1",
+            "--f-max",
+            "10",
+            "--points",
+            "3",
         ],
-        &["coach.json", "3 bodies and 4 wheelsets", "issue 10"],
-    );
-    let train4 = format!("{repo}/configs/train4.json");
-    refused(
-        &["modes", "--config", &train4],
-        &["more than two vehicles", "statics"],
+        &["coach.json", "3 bodies and 4 wheelsets", "forced response"],
     );
     let twice = temp("twice.json", r#"{"vehicle": {"m": 1e4}}"#);
     refused(

@@ -317,10 +317,11 @@ impl TrainConfig {
         let unsupported = |what: String| ConfigError {
             path: String::new(),
             message: format!(
-                "{what}: only the paper's two-axle wagon (one vehicle, one pitching body, two \
+                "{what}: the forced response (frf, and TrackVehicle.fmu's inputs) exists only \
+                     for the paper's two-axle wagon (one vehicle, one pitching body, two \
                      wheelsets, a suspension from the body to each, one contact for both \
-                     wheels) can be solved yet; the general vehicle is issue 10's next step \
-                     (docs/vehicles.md)"
+                     wheels); other configurations have modes, statics, simulate (the free \
+                     response) and export (docs/vehicles.md)"
             ),
         };
         let [vehicle] = self.vehicles.as_slice() else {

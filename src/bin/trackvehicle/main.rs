@@ -11,6 +11,7 @@
 //!                       --points N [--model] [--probe-xi XI] [--csv OUT]
 //! trackvehicle model-description [MODEL] | variables [MODEL] | fmus
 //! trackvehicle package MODEL --binary LIB -o OUT.fmu
+//! trackvehicle export CONFIG -o OUT.fmu [--binary LIB]
 //! ```
 //!
 //! Usage errors exit 2 (clap), failures of the model or of files exit 1.
@@ -140,6 +141,21 @@ enum Command {
         /// The .fmu to write.
         #[arg(short = 'o', value_name = "OUT.fmu")]
         out: String,
+    },
+    /// An FMU of the vehicle configuration CONFIG (docs/vehicles.md): its model description
+    /// generated from the configuration, TrackVehicleTrain's binary (the same for every
+    /// configuration) and the configuration in resources/. Refused if the configuration does not
+    /// solve at its start values.
+    Export {
+        /// The configuration (JSON, docs/vehicles.md).
+        config: String,
+        /// The .fmu to write.
+        #[arg(short = 'o', value_name = "OUT.fmu")]
+        out: String,
+        /// TrackVehicleTrain's built shared library (default: libtrack_vehicle_train.so next
+        /// to this program, as scripts/build-fmu builds it).
+        #[arg(long, value_name = "LIB")]
+        binary: Option<String>,
     },
 }
 
@@ -367,16 +383,6 @@ fn modes(arg: &ParamsArg, json: bool) -> Result<(), Failure> {
 /// keys of the wagon's where they exist.
 fn general_modes(arg: &ParamsArg, c: &TrainConfig, json: bool) -> Result<(), Failure> {
     let p = track_params(arg)?;
-    if c.vehicles.len() > 2 {
-        // (Measured: the four-coach train's count meets a zero at the cut's branch point after
-        // 8.6 s; refused at once instead.)
-        return fail(format!(
-            "{}: the spectrum of trains of more than two vehicles is not available yet (the \
-             argument principle's count meets the cut's branch point; docs/vehicles.md); \
-             `trackvehicle statics --config` and `modes --rigid-track` work for it",
-            c.name
-        ));
-    }
     let train = Train::new(c);
     let spectrum = train.spectrum(&p).or_else(|e| fail(e.to_string()))?;
     let statics = train.statics(&p).or_else(|e| fail(e.to_string()))?;
@@ -553,13 +559,19 @@ fn simulate(
     initial: Option<&str>,
     out_path: &str,
 ) -> Result<(), Failure> {
-    let p = params(arg)?;
     let steps = (t_end / dt).round();
     if steps > 1e8 {
         return fail(format!(
             "--t-end / --dt = {steps:.0} steps; at most 1e8 are written"
         ));
     }
+    if let Some(path) = arg.config.as_deref() {
+        let c = configuration(Some(path))?;
+        if c.wagon_params(&Params::default()).is_err() {
+            return simulate_train(arg, &c, steps as u64, dt, initial, out_path);
+        }
+    }
+    let p = params(arg)?;
     let initial = match initial {
         Some(path) => {
             InitialOffsets::from_json(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))?
@@ -587,6 +599,72 @@ fn simulate(
         for v in o.0 {
             line.push(',');
             line.push_str(&format!("{v:e}"));
+        }
+        writeln!(w, "{line}").map_err(io)?;
+    }
+    w.flush().map_err(io)?;
+    Ok(())
+}
+
+/// `simulate --config` for any configuration but the wagon's shape: the general free response
+/// from the offsets of `initial` (a JSON object: a degree of freedom's name, or its name with
+/// `_dot` for its velocity, to its offset from static equilibrium; missing ones are 0), every
+/// channel of the configuration as a CSV column.
+fn simulate_train(
+    arg: &ParamsArg,
+    c: &TrainConfig,
+    steps: u64,
+    dt: f64,
+    initial: Option<&str>,
+    out_path: &str,
+) -> Result<(), Failure> {
+    use trackvehicle::model::train::TrainResponse;
+    let p = track_params(arg)?;
+    let train = Train::new(c);
+    let n = train.dofs.len();
+    let mut offsets = vec![0.0; 2 * n];
+    if let Some(path) = initial {
+        let map: std::collections::BTreeMap<String, f64> =
+            serde_json::from_str(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))?;
+        for (key, value) in map {
+            let (name, velocity) = match key.strip_suffix("_dot") {
+                Some(name) => (name, true),
+                None => (key.as_str(), false),
+            };
+            let Some(d) = train.dofs.iter().position(|d| d == name) else {
+                return fail(format!(
+                    "{path}: \"{key}\" is not a degree of freedom of {}; they are {} (and each \
+                     with _dot)",
+                    c.name,
+                    train.dofs.join(", ")
+                ));
+            };
+            if !value.is_finite() {
+                return fail(format!("{path}: \"{key}\" must be finite"));
+            }
+            offsets[d + usize::from(velocity) * n] = value;
+        }
+    }
+    let response = TrainResponse::new(&train, &p, &offsets).or_else(|e| fail(e.to_string()))?;
+    let channels = train.channels();
+    let file = std::fs::File::create(out_path)
+        .or_else(|e| fail(format!("cannot create {out_path}: {e}")))?;
+    let mut w = std::io::BufWriter::new(file);
+    let io = |e: std::io::Error| Failure(format!("cannot write {out_path}: {e}"));
+    let header: Vec<&str> = std::iter::once("time")
+        .chain(channels.iter().map(|c| c.1.as_str()))
+        .collect();
+    writeln!(w, "{}", header.join(",")).map_err(io)?;
+    let mut state = response.state_at(0.0);
+    let mut out = vec![0.0; channels.len()];
+    for k in 0..=steps {
+        if k > 0 {
+            state.step(dt).or_else(|e| fail(e.to_string()))?;
+        }
+        response.outputs_into(&state, &mut out);
+        let mut line = format!("{}", state.time());
+        for v in &out {
+            line.push_str(&format!(",{v:e}"));
         }
         writeln!(w, "{line}").map_err(io)?;
     }
@@ -729,6 +807,11 @@ fn run(command: Command) -> Result<(), Failure> {
             }
             Ok(())
         }
+        Command::Export {
+            config,
+            out,
+            binary,
+        } => export(&config, &out, binary.as_deref()),
         Command::Package { model, binary, out } => package::write_fmu(
             entry(&model),
             Path::new("."),
@@ -737,6 +820,34 @@ fn run(command: Command) -> Result<(), Failure> {
         )
         .or_else(|e| fail(format!("cannot write {out}: {e}"))),
     }
+}
+
+/// `export`: checks that the configuration solves at its start values, then writes the FMU.
+fn export(config: &str, out: &str, binary: Option<&str>) -> Result<(), Failure> {
+    use trackvehicle::configured::ConfiguredVehicle;
+    let text = read(config)?;
+    let mut model =
+        ConfiguredVehicle::from_text(&text).or_else(|e| fail(format!("{config}: {e}")))?;
+    model
+        .check_start_values()
+        .or_else(|e| fail(format!("{config}: at its start values: {e}")))?;
+    let binary = match binary {
+        Some(b) => std::path::PathBuf::from(b),
+        None => std::env::current_exe()
+            .ok()
+            .and_then(|p| p.parent().map(|d| d.join(package::CONFIGURED_LIBRARY)))
+            .unwrap_or_default(),
+    };
+    if !binary.is_file() {
+        return fail(format!(
+            "no binary {}: build it with scripts/build-fmu (target/fmu/{}) or name it with \
+             --binary",
+            binary.display(),
+            package::CONFIGURED_LIBRARY
+        ));
+    }
+    package::write_configured(&model, &text, &binary, Path::new(out))
+        .or_else(|e| fail(format!("cannot write {out}: {e}")))
 }
 
 fn main() -> ExitCode {

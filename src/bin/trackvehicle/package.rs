@@ -10,6 +10,9 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 
 use trackvehicle::catalogue::Entry;
+use trackvehicle::configured::{ConfiguredVehicle, CONFIGURATION_FILE};
+use trackvehicle::description::model_description;
+use trackvehicle::fmu::FmuModel;
 use zip::write::SimpleFileOptions;
 use zip::{CompressionMethod, DateTime, ZipWriter};
 
@@ -37,22 +40,79 @@ fn files_below(dir: &Path) -> std::io::Result<Vec<(String, PathBuf)>> {
     Ok(out)
 }
 
+/// The file name of TrackVehicleTrain's shared library, the binary of every exported
+/// configuration (crates/fmus/train-vehicle).
+pub const CONFIGURED_LIBRARY: &str = "libtrack_vehicle_train.so";
+
 /// Writes `entry`'s FMU to `out`: its generated model description, `binary` and its template
 /// (relative paths are taken from `root`, the repository).
 pub fn write_fmu(entry: &Entry, root: &Path, binary: &Path, out: &Path) -> Result<(), String> {
+    let description =
+        (entry.model_description)().map_err(|e| format!("{}: {e}", entry.identifier))?;
+    let members = vec![("modelDescription.xml".to_string(), description.into_bytes())];
+    write_archive(
+        members,
+        entry.identifier,
+        binary,
+        &root.join(entry.template),
+        out,
+    )
+}
+
+/// Writes the FMU of a configured vehicle to `out`: its model description, `binary` (the
+/// TrackVehicleTrain library), the configuration `text` as resources/configuration.json and
+/// the shared documentation (embedded: the command works from any directory).
+pub fn write_configured(
+    model: &ConfiguredVehicle,
+    text: &str,
+    binary: &Path,
+    out: &Path,
+) -> Result<(), String> {
+    let members = vec![
+        (
+            "modelDescription.xml".to_string(),
+            model_description(model).into_bytes(),
+        ),
+        (
+            format!("resources/{CONFIGURATION_FILE}"),
+            text.as_bytes().to_vec(),
+        ),
+        (
+            "documentation/index.html".to_string(),
+            include_bytes!(
+                "../../../crates/fmus/train-vehicle/fmu-template/documentation/index.html"
+            )
+            .to_vec(),
+        ),
+    ];
+    write_archive(
+        members,
+        <ConfiguredVehicle as FmuModel>::INFO.identifier,
+        binary,
+        Path::new(""),
+        out,
+    )
+}
+
+/// Writes the archive: `members`, `binary` as binaries/linux64/<identifier>.so and the files
+/// below `template` (none if it is empty), sorted by path.
+fn write_archive(
+    mut members: Vec<(String, Vec<u8>)>,
+    identifier: &str,
+    binary: &Path,
+    template: &Path,
+    out: &Path,
+) -> Result<(), String> {
     let io = |what: &str, e: &dyn std::fmt::Display| format!("{what}: {e}");
     let library = std::fs::read(binary).map_err(|e| io(&binary.display().to_string(), &e))?;
-    let template = root.join(entry.template);
-    let description = (entry.model_description)().map_err(|e| io(entry.identifier, &e))?;
-    let mut members = vec![
-        ("modelDescription.xml".to_string(), description.into_bytes()),
-        (format!("binaries/linux64/{}.so", entry.identifier), library),
-    ];
-    for (name, path) in
-        files_below(&template).map_err(|e| io(&template.display().to_string(), &e))?
-    {
-        let bytes = std::fs::read(&path).map_err(|e| io(&path.display().to_string(), &e))?;
-        members.push((name, bytes));
+    members.push((format!("binaries/linux64/{identifier}.so"), library));
+    if !template.as_os_str().is_empty() {
+        for (name, path) in
+            files_below(template).map_err(|e| io(&template.display().to_string(), &e))?
+        {
+            let bytes = std::fs::read(&path).map_err(|e| io(&path.display().to_string(), &e))?;
+            members.push((name, bytes));
+        }
     }
     members.sort_by(|a, b| a.0.cmp(&b.0));
 

@@ -74,6 +74,12 @@ impl Train {
         }
         out
     }
+
+    /// The names of the suspension elements and couplers, in the order of
+    /// [`TrainChannel::Element`].
+    pub fn element_names(&self) -> Vec<String> {
+        self.elements.iter().map(|e| e.output_name()).collect()
+    }
 }
 
 /// One representative vehicle mode (Im w >= 0) as the response uses it.

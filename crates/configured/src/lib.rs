@@ -1,0 +1,759 @@
+//! TrackVehicleTrain.fmu: any vehicle configuration (docs/vehicles.md) as an FMI 2.0
+//! co-simulation unit. One binary serves every configuration: each exported FMU carries its
+//! configuration in `resources/configuration.json`, read at fmi2Instantiate, and its variable
+//! table is built from it (names after the configuration's bodies, wheelsets and elements).
+//!
+//! - **Parameters**: the track's (`track.rho` ... `track.k`, TrackVehicle's names and ranges),
+//!   `v`, `g`; every number of the configuration under its name (`coach.bogie1.mass`,
+//!   `contact.sH`, `coupler1.stiffness`, [`trackvehicle_model::config::Field`]), checked with the
+//!   configuration's own rules at fmi2ExitInitializationMode (the error names the parameter and
+//!   its path in the file); the initial offset of every degree of freedom and velocity from
+//!   static equilibrium (`initial.coach.bogie1.z`, `initial.coach.bogie1.z_dot`).
+//! - **Calculated parameters**: `v_critical`, `modes.count` (the argument principle's count of
+//!   the zeros in the search region: every one is found, or initialisation fails).
+//! - **Outputs**: every channel of the free response ([`Train::channels`]): `x`, each degree of
+//!   freedom with `_dot` and `_ddot`, each element's force, each wheel's `contactN.x`,
+//!   `contactN.rail_z`, `contactN.F` and `contactN.lost`, N from the front of the train.
+//! - **Stepping**: exact (the modal amplitudes advanced by e^{w h} in double-double).
+//!
+//! The structure (which bodies, wheelsets and elements, who hangs from whom, the order of the
+//! wheels) is fixed by the configuration; a position that reorders the wheels is refused.
+//! Inputs (irregularities, actuator forces) need the general forced response, which is not
+//! there yet: this FMU has none (docs/vehicles.md).
+
+#![forbid(unsafe_code)]
+
+use std::collections::HashMap;
+use std::path::Path;
+use std::sync::Mutex;
+
+use trackvehicle_fmi2::fmu::{
+    Causality, Dependencies, DocsInfo, FmiState, FmuError, FmuModel, Group, LogSink, ModelInfo,
+    ScalarType, Status, Table, Unit, Value, Variability, Variable,
+};
+use trackvehicle_model::config::{NamedField, TrainConfig};
+use trackvehicle_model::response::RawModalState;
+use trackvehicle_model::train::{Train, TrainChannel, TrainResponse, TrainState};
+use trackvehicle_model::{ModelError, Params};
+
+/// The file in the FMU's resources that holds its configuration.
+pub const CONFIGURATION_FILE: &str = "configuration.json";
+
+/// How a row is read and written.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Access {
+    /// A track parameter, `v` or `g`: its index in [`Params::names`].
+    Track(usize),
+    /// Number `i` of the configuration ([`TrainConfig::fields`]).
+    Field(usize),
+    /// Initial offset `i`: degree of freedom i < n, its velocity n + i.
+    Initial(usize),
+    VCritical,
+    ModesCount,
+    /// Output channel `i` of [`Train::channels`].
+    Channel(usize),
+    /// Whether wheel `j`'s contact force is negative.
+    Lost(usize),
+}
+
+/// What one configuration defines: its structure, its default values and its table. Interned:
+/// one per distinct configuration text per process, never freed (a process loads few).
+pub struct Definition {
+    /// The configuration as shipped (every start value).
+    pub config: TrainConfig,
+    pub fields: Vec<NamedField>,
+    /// The train assembled from the shipped values (names of dofs, wheels, channels).
+    pub train: Train,
+    pub channels: Vec<(TrainChannel, String)>,
+    /// The channel of each wheel's contact force.
+    contact_force: Vec<usize>,
+    table: Table<Access>,
+}
+
+/// The indices in [`Params::names`] of the track parameters, `v` and `g`.
+const TRACK: [usize; 8] = [0, 1, 2, 3, 4, 5, 20, 21];
+
+/// Groups of parameters for the dependencies of InitialUnknowns.
+const EVERY_PARAMETER: Group = Group("every parameter");
+const BEAM: Group = Group("the beam");
+
+fn leak(s: String) -> &'static str {
+    Box::leak(s.into_boxed_str())
+}
+
+/// The interned definitions, by configuration text.
+static DEFINITIONS: Mutex<Option<HashMap<String, &'static Definition>>> = Mutex::new(None);
+
+impl Definition {
+    /// The definition of the configuration `text` (parsed and validated), built once per
+    /// process.
+    pub fn of(text: &str) -> Result<&'static Definition, String> {
+        let mut map = DEFINITIONS.lock().unwrap_or_else(|e| e.into_inner());
+        let map = map.get_or_insert_with(HashMap::new);
+        if let Some(d) = map.get(text) {
+            return Ok(d);
+        }
+        let config = TrainConfig::from_json(text).map_err(|e| e.to_string())?;
+        let def: &'static Definition = Box::leak(Box::new(Definition::build(config)));
+        map.insert(text.to_string(), def);
+        Ok(def)
+    }
+
+    fn build(config: TrainConfig) -> Definition {
+        let train = Train::new(&config);
+        let fields = config.fields();
+        let channels = train.channels();
+        let rows = rows(&train, &fields, &channels);
+        let contact_force = (0..train.wheels.len())
+            .map(|wheel| {
+                channels
+                    .iter()
+                    .position(|c| c.0 == TrainChannel::ContactF { wheel })
+                    .expect("every wheel has its contact force")
+            })
+            .collect();
+        Definition {
+            contact_force,
+            config,
+            fields,
+            train,
+            channels,
+            table: Table::new(rows),
+        }
+    }
+}
+
+/// The unit of a degree of freedom's channel of `order` (a pitch's in rad).
+fn dof_unit(dof: &str, order: u32) -> &'static str {
+    let pitch = dof.ends_with(".psi");
+    match (pitch, order) {
+        (false, 0) => "m",
+        (false, 1) => "m/s",
+        (false, _) => "m/s2",
+        (true, 0) => "rad",
+        (true, 1) => "rad/s",
+        (true, _) => "rad/s2",
+    }
+}
+
+fn display(unit: &str) -> Option<&'static str> {
+    match unit {
+        "m" => Some("mm"),
+        "m/s" => Some("mm/s"),
+        "N" => Some("kN"),
+        "rad" => Some("mrad"),
+        _ => None,
+    }
+}
+
+fn parameter(
+    name: String,
+    unit: &'static str,
+    description: String,
+    access: Access,
+    group: Group,
+) -> Variable<Access> {
+    Variable {
+        name: leak(name),
+        description: leak(description),
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        ty: ScalarType::Real,
+        unit: Some(unit),
+        display_unit: display(unit),
+        access,
+        group: Some(group),
+        initial: Dependencies::NONE,
+        step: Dependencies::NONE,
+    }
+}
+
+/// Every row of a configuration's table, in ScalarVariable order.
+fn rows(
+    train: &Train,
+    fields: &[NamedField],
+    channels: &[(TrainChannel, String)],
+) -> Vec<Variable<Access>> {
+    let names = Params::names();
+    let defaults = Params::default();
+    let mut rows = Vec::new();
+    for k in TRACK {
+        let (_, unit) = defaults.value(k);
+        let what = match names[k] {
+            "v" => "speed v".to_string(),
+            "g" => "gravitational acceleration g".to_string(),
+            n => format!("{n} as in TrackVehicle.fmu (docs/variables.md)"),
+        };
+        let group = if k < 6 { BEAM } else { EVERY_PARAMETER };
+        rows.push(parameter(
+            names[k].to_string(),
+            unit,
+            what,
+            Access::Track(k),
+            group,
+        ));
+    }
+    for (i, f) in fields.iter().enumerate() {
+        rows.push(parameter(
+            f.name.clone(),
+            f.unit,
+            format!("{} (configuration: {})", f.description, f.path),
+            Access::Field(i),
+            EVERY_PARAMETER,
+        ));
+    }
+    let n = train.dofs.len();
+    for (i, dof) in train.dofs.iter().enumerate() {
+        for (order, suffix, what) in [(0, "", "displacement"), (1, "_dot", "velocity")] {
+            rows.push(parameter(
+                format!("initial.{dof}{suffix}"),
+                dof_unit(dof, order),
+                format!("initial {what} of {dof} from static equilibrium"),
+                Access::Initial(i + order as usize * n),
+                EVERY_PARAMETER,
+            ));
+        }
+    }
+    let every = Dependencies {
+        groups: &[EVERY_PARAMETER, BEAM],
+        names: &[],
+        kind: None,
+    };
+    rows.push(Variable {
+        name: "v_critical",
+        description: "critical velocity of the beam on its foundation (the minimum phase velocity of free waves)",
+        causality: Causality::CalculatedParameter,
+        variability: Variability::Fixed,
+        ty: ScalarType::Real,
+        unit: Some("m/s"),
+        display_unit: None,
+        access: Access::VCritical,
+        group: None,
+        initial: Dependencies {
+            groups: &[BEAM],
+            names: &[],
+            kind: None,
+        },
+        step: Dependencies::NONE,
+    });
+    rows.push(Variable {
+        name: "modes.count",
+        description: "number of zeros of the characteristic function in the search region (vehicle and track modes), every one found",
+        causality: Causality::CalculatedParameter,
+        variability: Variability::Fixed,
+        ty: ScalarType::Integer,
+        unit: None,
+        display_unit: None,
+        access: Access::ModesCount,
+        group: None,
+        initial: every,
+        step: Dependencies::NONE,
+    });
+    for (c, (channel, name)) in channels.iter().enumerate() {
+        let (unit, description) = describe(train, *channel);
+        rows.push(Variable {
+            name: leak(name.clone()),
+            description: leak(description),
+            causality: Causality::Output,
+            variability: Variability::Continuous,
+            ty: ScalarType::Real,
+            unit: Some(unit),
+            display_unit: display(unit),
+            access: Access::Channel(c),
+            group: None,
+            initial: every,
+            step: Dependencies::NONE,
+        });
+    }
+    for j in 0..train.wheels.len() {
+        rows.push(Variable {
+            name: leak(format!("contact{}.lost", j + 1)),
+            description: leak(format!(
+                "the contact force of {} is negative: the wheel would lift off, and the linear contact (which pulls) is no longer valid",
+                train.wheels[j]
+            )),
+            causality: Causality::Output,
+            variability: Variability::Discrete,
+            ty: ScalarType::Boolean,
+            unit: None,
+            display_unit: None,
+            access: Access::Lost(j),
+            group: None,
+            initial: every,
+            step: Dependencies::NONE,
+        });
+    }
+    rows
+}
+
+/// The unit and description of a channel.
+fn describe(train: &Train, channel: TrainChannel) -> (&'static str, String) {
+    match channel {
+        TrainChannel::X => ("m", "distance travelled by the train, v t".into()),
+        TrainChannel::Dof { dof, order } => {
+            let name = &train.dofs[dof];
+            let what = ["", "velocity of ", "acceleration of "][order as usize];
+            let sense = if name.ends_with(".psi") {
+                "pitch, positive raising the front"
+            } else {
+                "vertical displacement, positive down, absolute"
+            };
+            (dof_unit(name, order), format!("{what}{name} ({sense})"))
+        }
+        TrainChannel::Element { element } => (
+            "N",
+            format!(
+                "force of {} (compression positive)",
+                train.element_names()[element]
+            ),
+        ),
+        TrainChannel::ContactX { wheel } => (
+            "m",
+            format!("track position of the contact of {}", train.wheels[wheel]),
+        ),
+        TrainChannel::ContactRailZ { wheel } => (
+            "m",
+            format!(
+                "rail deflection under {} (positive down)",
+                train.wheels[wheel]
+            ),
+        ),
+        TrainChannel::ContactF { wheel } => (
+            "N",
+            format!(
+                "contact force of {} (compression positive)",
+                train.wheels[wheel]
+            ),
+        ),
+    }
+}
+
+/// Every value the master can set.
+#[derive(Debug, Clone, PartialEq)]
+struct Setup {
+    config: TrainConfig,
+    params: Params,
+    offsets: Vec<f64>,
+}
+
+/// A setup solved: its train and free response.
+struct Solved {
+    setup: Setup,
+    response: TrainResponse,
+}
+
+/// The model of one instance.
+pub struct ConfiguredVehicle {
+    def: &'static Definition,
+    setup: Setup,
+    solved: Option<Solved>,
+    /// The state once initialised (None before fmi2ExitInitializationMode).
+    state: Option<TrainState>,
+    /// Every channel at the state's time, and whether it is current (after initialisation:
+    /// masters read the outputs of one step in several calls).
+    outputs: Vec<f64>,
+    fresh: bool,
+}
+
+/// What an FMU state holds besides parameters: the modal state once initialised.
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Saved {
+    state: Option<RawModalState>,
+}
+
+const UNITS: &[Unit] = &[
+    Unit {
+        name: "m",
+        base: [0, 1, 0, 0],
+        display: &[("mm", 1e3)],
+    },
+    Unit {
+        name: "m/s",
+        base: [0, 1, -1, 0],
+        display: &[("mm/s", 1e3)],
+    },
+    Unit {
+        name: "m/s2",
+        base: [0, 1, -2, 0],
+        display: &[],
+    },
+    Unit {
+        name: "m2",
+        base: [0, 2, 0, 0],
+        display: &[],
+    },
+    Unit {
+        name: "m4",
+        base: [0, 4, 0, 0],
+        display: &[],
+    },
+    Unit {
+        name: "kg",
+        base: [1, 0, 0, 0],
+        display: &[],
+    },
+    Unit {
+        name: "kg/m3",
+        base: [1, -3, 0, 0],
+        display: &[],
+    },
+    Unit {
+        name: "kg.m2",
+        base: [1, 2, 0, 0],
+        display: &[],
+    },
+    Unit {
+        name: "N",
+        base: [1, 1, -2, 0],
+        display: &[("kN", 1e-3)],
+    },
+    Unit {
+        name: "Pa",
+        base: [1, -1, -2, 0],
+        display: &[],
+    },
+    Unit {
+        name: "N/m",
+        base: [1, 0, -2, 0],
+        display: &[],
+    },
+    Unit {
+        name: "N/m2",
+        base: [1, -1, -2, 0],
+        display: &[],
+    },
+    Unit {
+        name: "N.s/m",
+        base: [1, 0, -1, 0],
+        display: &[],
+    },
+    Unit {
+        name: "N.s/m2",
+        base: [1, -1, -1, 0],
+        display: &[],
+    },
+    Unit {
+        name: "N.s2/m2",
+        base: [1, -1, 0, 0],
+        display: &[],
+    },
+    Unit {
+        name: "rad",
+        base: [0, 0, 0, 1],
+        display: &[("mrad", 1e3)],
+    },
+    Unit {
+        name: "rad/s",
+        base: [0, 0, -1, 1],
+        display: &[],
+    },
+    Unit {
+        name: "rad/s2",
+        base: [0, 0, -2, 1],
+        display: &[],
+    },
+];
+
+impl ConfiguredVehicle {
+    /// An instance of the configuration `text` with every start value (what fmi2Instantiate
+    /// builds from the FMU's resources; the command line builds one to describe it).
+    pub fn from_text(text: &str) -> Result<ConfiguredVehicle, FmuError> {
+        let def = Definition::of(text)
+            .map_err(|e| FmuError::Model(format!("the configuration is invalid: {e}")))?;
+        Ok(ConfiguredVehicle::fresh(def))
+    }
+
+    fn fresh(def: &'static Definition) -> ConfiguredVehicle {
+        ConfiguredVehicle {
+            def,
+            setup: Setup {
+                config: def.config.clone(),
+                params: Params::default(),
+                offsets: vec![0.0; 2 * def.train.dofs.len()],
+            },
+            solved: None,
+            state: None,
+            outputs: vec![0.0; def.channels.len()],
+            fresh: false,
+        }
+    }
+
+    /// Whether the configuration solves at its start values (what `trackvehicle export` checks
+    /// before it writes an FMU that could not initialise).
+    pub fn check_start_values(&mut self) -> Result<(), FmuError> {
+        self.solve().map(|_| ())
+    }
+
+    /// The definition (configuration, fields, train) of this instance.
+    pub fn definition(&self) -> &'static Definition {
+        self.def
+    }
+
+    /// Validates the setup and solves it (once per setup): the configuration's rules with the
+    /// parameter's name, the track parameters' ranges, the wheels' order, the spectrum and the
+    /// fit.
+    fn solve(&mut self) -> Result<&Solved, FmuError> {
+        if self.solved.as_ref().map(|s| &s.setup) != Some(&self.setup) {
+            self.solved = None;
+            let s = &self.setup;
+            s.config.validate().map_err(|e| {
+                let name = self
+                    .def
+                    .fields
+                    .iter()
+                    .find(|f| e.path == f.path || e.path.starts_with(&format!("{}.", f.path)))
+                    .map(|f| format!("parameter {} ({}): ", f.name, e.path))
+                    .unwrap_or_else(|| format!("{}: ", e.path));
+                FmuError::Model(format!("invalid {name}{}", e.message))
+            })?;
+            s.params.validate().map_err(model_error)?;
+            let train = Train::new(&s.config);
+            if train.wheels != self.def.train.wheels {
+                return Err(FmuError::Model(format!(
+                    "the positions reorder the wheels ({} from the front, the FMU's outputs \
+                     name {}): the order of the wheels is the FMU's structure; export another \
+                     configuration to change it",
+                    train.wheels.join(", "),
+                    self.def.train.wheels.join(", ")
+                )));
+            }
+            let response =
+                TrainResponse::new(&train, &s.params, &s.offsets).map_err(model_error)?;
+            self.solved = Some(Solved {
+                setup: self.setup.clone(),
+                response,
+            });
+        }
+        Ok(self.solved.as_ref().expect("solved above"))
+    }
+
+    /// Every channel at the current time (at t = 0 before initialisation ends).
+    fn current_outputs(&mut self) -> Result<&[f64], FmuError> {
+        if !self.fresh {
+            self.solve()?;
+            let response = &self.solved.as_ref().expect("solved").response;
+            match &self.state {
+                Some(state) => response.outputs_into(state, &mut self.outputs),
+                None => response.outputs_into(&response.state_at(0.0), &mut self.outputs),
+            }
+            self.fresh = self.state.is_some();
+        }
+        Ok(&self.outputs)
+    }
+}
+
+fn model_error(e: ModelError) -> FmuError {
+    FmuError::Model(e.to_string())
+}
+
+fn wrong_type() -> FmuError {
+    FmuError::Model("a row was read as a type it is not".into())
+}
+
+impl FmuModel for ConfiguredVehicle {
+    type Access = Access;
+    type Saved = Saved;
+
+    const INFO: ModelInfo = ModelInfo {
+        identifier: "TrackVehicleTrain",
+        description: "A vehicle or train of any configuration on an infinite Euler-Bernoulli beam on a damped Winkler foundation at constant speed, solved in closed form (docs/vehicles.md)",
+        log_categories: &[
+            ("logStatusWarning", "warnings: a status the slave cannot give"),
+            ("logStatusError", "errors: invalid parameters or calls, with what is allowed"),
+            ("logAll", "every message, including each call"),
+        ],
+        default_experiment: (0.0, 2.0, 1e-3),
+        units: UNITS,
+        can_interpolate_inputs: false,
+        max_output_derivative_order: 0,
+        provides_directional_derivative: false,
+        state_magic: b"TVTRAIN1",
+        state_version: 1,
+        docs: DocsInfo {
+            table_source: "crates/configured/src/lib.rs",
+            page: "docs/vehicles.md",
+            command: "export CONFIG -o OUT.fmu",
+            conventions: "SI units, z positive down, displacements absolute, forces compression positive.",
+        },
+    };
+
+    fn instantiate(resources: Option<&Path>) -> Result<Self, FmuError> {
+        let dir = resources.ok_or_else(|| {
+            FmuError::Model(format!(
+                "TrackVehicleTrain reads its configuration from resources/{CONFIGURATION_FILE}: \
+                 fmuResourceLocation must be a file: URI of the unzipped FMU's resources folder"
+            ))
+        })?;
+        let path = dir.join(CONFIGURATION_FILE);
+        let text = std::fs::read_to_string(&path)
+            .map_err(|e| FmuError::Model(format!("{}: {e}", path.display())))?;
+        ConfiguredVehicle::from_text(&text)
+            .map_err(|e| FmuError::Model(format!("{}: {e}", path.display())))
+    }
+
+    fn reset(&self) -> Self {
+        ConfiguredVehicle::fresh(self.def)
+    }
+
+    fn table(&self) -> &'static Table<Access> {
+        &self.def.table
+    }
+
+    fn model_name(&self) -> String {
+        self.def.config.name.clone()
+    }
+
+    fn description(&self) -> String {
+        let c = &self.def.config;
+        format!(
+            "{}: {} degrees of freedom on {} wheels, solved in closed form on an infinite beam on a damped Winkler foundation (docs/vehicles.md). {}",
+            c.name,
+            self.def.train.dofs.len(),
+            self.def.train.wheels.len(),
+            c.description
+        )
+    }
+
+    fn exit_initialization(&mut self, log: &dyn LogSink) -> Result<Status, FmuError> {
+        let solved = self.solve()?;
+        let state = solved.response.state_at(0.0);
+        let lost: Vec<String> = solved
+            .response
+            .statics
+            .contact_force
+            .iter()
+            .enumerate()
+            .filter(|(_, f)| **f < 0.0)
+            .map(|(j, f)| format!("contact{} ({f:e} N)", j + 1))
+            .collect();
+        self.state = Some(state);
+        self.fresh = false;
+        if lost.is_empty() {
+            Ok(Status::Ok)
+        } else {
+            log.log(
+                true,
+                trackvehicle_fmi2::fmu::LOG_WARNING,
+                &format!(
+                    "the static contact force is negative at {}: the wheels would lift off",
+                    lost.join(", ")
+                ),
+            );
+            Ok(Status::Warning)
+        }
+    }
+
+    fn elapsed(&self) -> f64 {
+        self.state.as_ref().map_or(0.0, |s| s.time())
+    }
+
+    fn do_step(&mut self, h: f64, _log: &dyn LogSink) -> Result<Status, FmuError> {
+        let state = self
+            .state
+            .as_mut()
+            .ok_or_else(|| FmuError::Model("not initialised".into()))?;
+        state.step(h).map_err(|e| match e {
+            ModelError::Overflow { .. } => FmuError::StepFailed(e.to_string()),
+            e => model_error(e),
+        })?;
+        self.fresh = false;
+        Ok(Status::Ok)
+    }
+
+    fn get_real(
+        &mut self,
+        _state: FmiState,
+        rows: &[Access],
+        out: &mut [f64],
+    ) -> Result<(), FmuError> {
+        for (o, a) in out.iter_mut().zip(rows) {
+            *o = match *a {
+                Access::Track(k) => self.setup.params.value(k).0,
+                Access::Field(i) => self.def.fields[i].field.get(&self.setup.config),
+                Access::Initial(i) => self.setup.offsets[i],
+                Access::VCritical => self.solve()?.response.spectrum.critical_velocity,
+                Access::Channel(c) => self.current_outputs()?[c],
+                Access::ModesCount | Access::Lost(_) => return Err(wrong_type()),
+            };
+        }
+        Ok(())
+    }
+
+    fn get_integer(
+        &mut self,
+        _state: FmiState,
+        rows: &[Access],
+        out: &mut [i32],
+    ) -> Result<(), FmuError> {
+        for (o, a) in out.iter_mut().zip(rows) {
+            match a {
+                Access::ModesCount => *o = self.solve()?.response.spectrum.count as i32,
+                _ => return Err(wrong_type()),
+            }
+        }
+        Ok(())
+    }
+
+    fn get_boolean(
+        &mut self,
+        _state: FmiState,
+        rows: &[Access],
+        out: &mut [bool],
+    ) -> Result<(), FmuError> {
+        for (o, a) in out.iter_mut().zip(rows) {
+            match *a {
+                Access::Lost(j) => {
+                    let channel = self.def.contact_force[j];
+                    *o = self.current_outputs()?[channel] < 0.0;
+                }
+                _ => return Err(wrong_type()),
+            }
+        }
+        Ok(())
+    }
+
+    fn set(&mut self, row: &Access, value: Value) {
+        let Value::Real(x) = value else { return };
+        match *row {
+            Access::Track(k) => self.setup.params = self.setup.params.with_value(k, x),
+            Access::Field(i) => self.def.fields[i].field.set(&mut self.setup.config, x),
+            Access::Initial(i) => self.setup.offsets[i] = x,
+            _ => {}
+        }
+        self.fresh = false;
+    }
+
+    fn save(&self, _state: FmiState) -> Saved {
+        Saved {
+            state: self.state.as_ref().map(|s| s.to_raw()),
+        }
+    }
+
+    fn check_saved(state: FmiState, saved: &Saved) -> Result<(), String> {
+        let initialised = !matches!(state, FmiState::Instantiated | FmiState::InitializationMode);
+        if initialised != saved.state.is_some() {
+            return Err(format!(
+                "a state in {state:?} {} a modal state",
+                if initialised { "needs" } else { "has no" }
+            ));
+        }
+        Ok(())
+    }
+
+    fn restore(&mut self, _state: FmiState, saved: &Saved) -> Result<(), FmuError> {
+        self.fresh = false;
+        match &saved.state {
+            None => {
+                self.state = None;
+                Ok(())
+            }
+            Some(raw) => {
+                let restored = self.solve()?.response.restore(raw).ok_or_else(|| {
+                    FmuError::Model("the FMU state does not fit this configuration's modes".into())
+                })?;
+                self.state = Some(restored);
+                Ok(())
+            }
+        }
+    }
+}
