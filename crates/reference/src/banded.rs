@@ -1,5 +1,6 @@
-//! Symmetric banded matrices: assembly, the product A x, and the Cholesky factor A = L L^T with
-//! its solve.
+//! Banded matrices: symmetric ones ([`SymBand`]) with assembly, the product A x and the
+//! Cholesky factor A = L L^T; general ones ([`Band`]) with the product and the LU factor
+//! without pivoting (the moving-frame static beam, `statics.rs`).
 //!
 //! Only the lower band is stored: row i holds A[i][i - k] for k = 0..=b (k = 0 the diagonal), so
 //! an n x n matrix of half-bandwidth b takes n (b + 1) numbers. The Cholesky factor of a banded
@@ -163,6 +164,127 @@ impl BandCholesky {
             }
         }
     }
+
+    /// Solves A x_r = rhs_r in place for any number of right-hand sides, three at a time
+    /// ([`BandCholesky::solve_many`]; each right-hand side's arithmetic does not depend on
+    /// the grouping).
+    pub fn solve_all(&self, xs: &mut [Vec<f64>]) {
+        for chunk in xs.chunks_mut(3) {
+            match chunk {
+                [a, b, c] => self.solve_many([a, b, c]),
+                [a, b] => self.solve_many([a, b]),
+                [a] => self.solve_many([a]),
+                _ => {}
+            }
+        }
+    }
+}
+
+/// A general n x n matrix with lower and upper half-bandwidth `b`, stored row by row: row i
+/// holds A[i][i - b ..= i + b] (entries outside the matrix are zero).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Band {
+    n: usize,
+    b: usize,
+    data: Vec<f64>,
+}
+
+impl Band {
+    /// The zero matrix.
+    pub fn zeros(n: usize, b: usize) -> Band {
+        Band {
+            n,
+            b,
+            data: vec![0.0; n * (2 * b + 1)],
+        }
+    }
+
+    #[inline]
+    fn index(&self, i: usize, j: usize) -> usize {
+        i * (2 * self.b + 1) + self.b + j - i
+    }
+
+    /// A[i][j] += value for |i - j| <= b; entries outside the band are a caller error and are
+    /// ignored.
+    pub fn add(&mut self, i: usize, j: usize, value: f64) {
+        if i.abs_diff(j) <= self.b && i < self.n && j < self.n {
+            let k = self.index(i, j);
+            self.data[k] += value;
+        }
+    }
+
+    /// Replaces row and column i by those of the identity (a clamped degree of freedom).
+    pub fn clamp(&mut self, i: usize) {
+        let (lo, hi) = (i.saturating_sub(self.b), (i + self.b).min(self.n - 1));
+        for j in lo..=hi {
+            let (row, col) = (self.index(i, j), self.index(j, i));
+            self.data[row] = 0.0;
+            self.data[col] = 0.0;
+        }
+        let k = self.index(i, i);
+        self.data[k] = 1.0;
+    }
+
+    /// y = A x.
+    pub fn mul_into(&self, x: &[f64], y: &mut [f64]) {
+        for i in 0..self.n {
+            let (lo, hi) = (i.saturating_sub(self.b), (i + self.b).min(self.n - 1));
+            y[i] = (lo..=hi).map(|j| self.data[self.index(i, j)] * x[j]).sum();
+        }
+    }
+
+    /// The factor A = L U without pivoting (L unit lower, U upper, both in the band: band
+    /// Gaussian elimination, Golub & Van Loan, Matrix Computations, 4th ed., sec. 4.3). It
+    /// exists, with bounded growth, when the symmetric part (A + A^T) / 2 is positive definite
+    /// (ibid., sec. 4.2, unsymmetric positive definite systems), and its pivots are then
+    /// positive (each Schur complement keeps a positive definite symmetric part): a
+    /// zero, negative or non-finite pivot is refused (the symmetric part is then not positive
+    /// definite, or nearly not).
+    pub fn lu(&self) -> Result<BandLu, NotPositiveDefinite> {
+        let (n, b) = (self.n, self.b);
+        let mut a = self.clone();
+        for k in 0..n {
+            let pivot = a.data[a.index(k, k)];
+            if !(pivot > 0.0 && pivot.is_finite()) {
+                return Err(NotPositiveDefinite { row: k, pivot });
+            }
+            let last = (k + b).min(n - 1);
+            for i in k + 1..=last {
+                let ik = a.index(i, k);
+                let l = a.data[ik] / pivot;
+                a.data[ik] = l;
+                for j in k + 1..=last {
+                    let (ij, kj) = (a.index(i, j), a.index(k, j));
+                    a.data[ij] -= l * a.data[kj];
+                }
+            }
+        }
+        Ok(BandLu { lu: a })
+    }
+}
+
+/// The factors L U of a [`Band`] matrix, stored in its layout (L's unit diagonal implied).
+#[derive(Debug, Clone, PartialEq)]
+pub struct BandLu {
+    lu: Band,
+}
+
+impl BandLu {
+    /// Solves A x = rhs in place: L y = rhs forward, then U x = y backward.
+    pub fn solve_in_place(&self, x: &mut [f64]) {
+        let (a, n, b) = (&self.lu, self.lu.n, self.lu.b);
+        for i in 0..n {
+            for j in i.saturating_sub(b)..i {
+                x[i] -= a.data[a.index(i, j)] * x[j];
+            }
+        }
+        for i in (0..n).rev() {
+            for j in i + 1..=(i + b).min(n - 1) {
+                x[i] -= a.data[a.index(i, j)] * x[j];
+            }
+            x[i] /= a.data[a.index(i, i)];
+        }
+    }
 }
 
 #[cfg(test)]
@@ -229,5 +351,71 @@ mod tests {
         assert_eq!(y[2], 3.0);
         a.add(4, 4, -100.0);
         assert_eq!(a.cholesky().unwrap_err().row, 4);
+    }
+
+    #[test]
+    fn solve_all_matches_one_at_a_time() {
+        let (a, _) = sample(10);
+        let chol = a.cholesky().unwrap();
+        let rhs: Vec<Vec<f64>> = (0..5)
+            .map(|r| (0..10).map(|i| ((r * 10 + i) as f64).sin()).collect())
+            .collect();
+        let mut all = rhs.clone();
+        chol.solve_all(&mut all);
+        for (x, mut y) in all.into_iter().zip(rhs) {
+            chol.solve_in_place(&mut y);
+            // Grouping does not change any right-hand side's arithmetic: bit for bit.
+            assert_eq!(x, y);
+        }
+    }
+
+    /// A nonsymmetric matrix with half-bandwidth 2 and a positive definite symmetric part, and
+    /// its dense copy.
+    fn general(n: usize) -> (Band, Vec<Vec<f64>>) {
+        let mut a = Band::zeros(n, 2);
+        let mut dense = vec![vec![0.0; n]; n];
+        for i in 0..n {
+            for j in i.saturating_sub(2)..(i + 3).min(n) {
+                let v = if i == j {
+                    8.0 + i as f64
+                } else {
+                    // A skew part of size 1 on top of a small symmetric one.
+                    0.3 / (1.0 + (i + j) as f64) + (j as f64 - i as f64).signum()
+                };
+                a.add(i, j, v);
+                dense[i][j] = v;
+            }
+        }
+        (a, dense)
+    }
+
+    #[test]
+    fn general_band_product_and_lu_solve_match_the_dense_matrix() {
+        let n = 11;
+        let (mut a, mut dense) = general(n);
+        let x: Vec<f64> = (0..n).map(|i| 1.0 - 0.4 * (i as f64).cos()).collect();
+        let mut y = vec![0.0; n];
+        a.mul_into(&x, &mut y);
+        for i in 0..n {
+            let want: f64 = (0..n).map(|j| dense[i][j] * x[j]).sum();
+            assert!((y[i] - want).abs() < 1e-13, "{i}: {} vs {want}", y[i]);
+        }
+        a.lu().unwrap().solve_in_place(&mut y);
+        for i in 0..n {
+            // Diagonally dominant (condition number about 3): rounding only.
+            assert!((y[i] - x[i]).abs() < 1e-14, "{i}: {} vs {}", y[i], x[i]);
+        }
+        a.clamp(4);
+        for k in 0..n {
+            dense[4][k] = 0.0;
+            dense[k][4] = 0.0;
+        }
+        dense[4][4] = 1.0;
+        a.mul_into(&x, &mut y);
+        assert_eq!(y[4], x[4]);
+        let want3: f64 = (0..n).map(|j| dense[3][j] * x[j]).sum();
+        assert!((y[3] - want3).abs() < 1e-13);
+        a.add(6, 6, -100.0);
+        assert_eq!(a.lu().unwrap_err().row, 6);
     }
 }

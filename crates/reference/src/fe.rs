@@ -21,13 +21,15 @@
 //! N(x_i) . d + beta(x_i) F_i, the loaded element's interior bending added in series with the
 //! contact spring (`hermite.rs`). The vehicle is `M_v y'' + C_v y' + K_v y = f_g - sum_i u_i F_i`
 //! with y = [z_0, psi, Z_1, Z_2], u_i the unit vector of Z_i, f_g = [m g, h a v^2, m_1 g, m_2 g],
-//! K_v = sum_i s_i e_i e_i^T, C_v = sum_i k_i e_i e_i^T, e_i . y = z_i - Z_i.
+//! K_v = sum_i s_i e_i e_i^T, C_v = sum_i k_i e_i e_i^T, e_i . y = z_i - Z_i. This is the
+//! two-wheel case of any rigid multibody vehicle or train (`train.rs`): [`simulate`] runs the
+//! wagon as [`FeTrain::wagon`] through [`simulate_train`], with the closed form's initial state.
 //!
 //! **Time stepping** (`solver.rs`). Newmark's average acceleration (the trapezoidal rule) on the
-//! whole system, implicit in the contact: at t_{n+1} the beam and vehicle equations and both
-//! contact laws hold, with d' = 2 (d_{n+1} - d_n) / dt - d_n'. The constant banded effective
-//! beam matrix is factored once; each step makes one three-way banded solve and a 2 x 2 solve
-//! for the contact forces. Second order in dt; Richardson extrapolation
+//! whole system, implicit in the contact: at t_{n+1} the beam and vehicle equations and every
+//! contact law hold, with d' = 2 (d_{n+1} - d_n) / dt - d_n'. The constant banded effective
+//! beam matrix is factored once; each step makes one banded solve with N + 1 right-hand sides
+//! (three for the wagon) and an N x N solve for the contact forces. Second order in dt; Richardson extrapolation
 //! (4 y_{dt/2} - y_dt) / 3 is available ([`FeConfig::richardson`]).
 //!
 //! **Accuracy** (docs/fe-validation-section.md). A point load inside a Hermite element feels
@@ -37,8 +39,10 @@
 //! where the nodal interpolation of the initial rail is exact.
 
 use super::hermite::Mesh;
-use super::solver::FeSolver;
-use trackvehicle_model::{FreeResponse, InitialOffsets, ModelError, Params};
+use super::train::{simulate_train, FeTrain, TrainSample, TrainStart};
+use trackvehicle_model::{
+    Channel, FreeResponse, InitialOffsets, ModelError, Params, StaticSolution,
+};
 
 /// Everything the finite-element reference can refuse or fail at.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
@@ -72,9 +76,20 @@ pub enum FeError {
         x_min: f64,
         x_max: f64,
     },
-    /// The 2 x 2 contact system of a step is singular.
+    /// The N x N contact system of a step is singular.
     #[error("the contact system is singular at t = {t} s")]
     SingularContact { t: f64 },
+    /// A start or a train whose vectors or matrices do not have the train's dimensions.
+    #[error("{what} has {found} entries (rows or columns) where {expected} are needed")]
+    DimensionMismatch {
+        what: &'static str,
+        expected: usize,
+        found: usize,
+    },
+    /// The finite element's static equations of the train are singular (a mechanism: a body
+    /// that no element holds).
+    #[error("the train's static equations on the finite-element rail are singular")]
+    SingularStatics,
 }
 
 /// Solver settings.
@@ -182,7 +197,9 @@ pub enum FeStart<'a> {
 
 /// A rail-surface irregularity r_i(t) under wheel i (positive down: a dip) and its rate.
 pub trait Irregularity {
-    /// (r_i, dr_i/dt) [m, m/s] under wheel `wheel` (0 leading, 1 trailing) at time t [s].
+    /// (r_i, dr_i/dt) [m, m/s] under wheel `wheel` at time t [s]: the wagon's 0 leading, 1
+    /// trailing; a train's numbered as its [`FeTrain::wheel_x`] (front first for
+    /// [`FeTrain::from_train`]).
     fn under_wheel(&self, wheel: usize, t: f64) -> (f64, f64);
 }
 
@@ -220,16 +237,17 @@ pub struct FeSample {
 }
 
 impl FeSample {
-    /// alpha a + beta b, field by field (the time is a's).
-    fn combine(alpha: f64, a: &FeSample, beta: f64, b: &FeSample) -> FeSample {
-        let c2 = |x: [f64; 2], y: [f64; 2]| [0, 1].map(|i| alpha * x[i] + beta * y[i]);
+    /// The wagon's outputs of a general sample (q = [z_0, psi, Z_1, Z_2], `lengths` the
+    /// oriented L_1, L_2): z_i = z_0 - L_i psi.
+    fn of_wagon(x: &TrainSample, lengths: [f64; 2]) -> FeSample {
+        let q = &x.q;
         FeSample {
-            t: a.t,
-            contact_force: c2(a.contact_force, b.contact_force),
-            wheelset: c2(a.wheelset, b.wheelset),
-            carbody: c2(a.carbody, b.carbody),
-            rail: c2(a.rail, b.rail),
-            carbody_z_ddot: alpha * a.carbody_z_ddot + beta * b.carbody_z_ddot,
+            t: x.t,
+            contact_force: [x.contact_force[0], x.contact_force[1]],
+            wheelset: [q[2], q[3]],
+            carbody: [0, 1].map(|i| q[0] - lengths[i] * q[1]),
+            rail: [x.rail[0], x.rail[1]],
+            carbody_z_ddot: x.q_ddot[0],
         }
     }
 }
@@ -265,7 +283,9 @@ impl FeSeries {
     }
 }
 
-/// Simulates from `start` to `cfg.t_end`, with Richardson extrapolation if configured.
+/// Simulates the wagon of `p` from `start` to `cfg.t_end`, with Richardson extrapolation if
+/// configured: [`simulate_train`] on [`FeTrain::wagon`], the start's rail and vehicle state
+/// from the closed form.
 pub fn simulate(
     p: &Params,
     cfg: &FeConfig,
@@ -273,54 +293,65 @@ pub fn simulate(
     irregularity: &dyn Irregularity,
 ) -> Result<FeSeries, FeError> {
     cfg.validate()?;
-    let coarse = run(p, cfg, start, irregularity)?;
-    if !cfg.richardson {
-        return Ok(coarse);
-    }
-    // Same mesh (same t_end); every second fine step, and so every fine output, falls on a
-    // coarse one, which pairs the samples one to one.
-    let fine_cfg = FeConfig {
-        dt: 0.5 * cfg.dt,
-        output_every: 2 * cfg.output_every,
-        ..*cfg
-    };
-    let fine = run(p, &fine_cfg, start, irregularity)?;
-    // The trapezoidal rule's global error is c dt^2 + O(dt^3): (4 y_{dt/2} - y_dt)/3 cancels c.
-    let samples = coarse
-        .samples
-        .iter()
-        .zip(&fine.samples)
-        .map(|(a, b)| FeSample::combine(4.0 / 3.0, b, -1.0 / 3.0, a))
-        .collect();
-    Ok(FeSeries {
-        samples,
-        richardson: true,
-        ..coarse
-    })
-}
-
-fn run(
-    p: &Params,
-    cfg: &FeConfig,
-    start: FeStart<'_>,
-    irregularity: &dyn Irregularity,
-) -> Result<FeSeries, FeError> {
-    let mut solver = FeSolver::new(p, cfg, start, irregularity)?;
-    let mesh = *solver.mesh();
-    let steps = cfg.steps();
-    let mut samples = Vec::with_capacity(steps / cfg.output_every + 1);
-    samples.push(solver.sample());
-    for n in 1..=steps {
-        solver.step()?;
-        if n % cfg.output_every == 0 {
-            samples.push(solver.sample());
+    p.validate()?;
+    let train = FeTrain::wagon(p);
+    let series = match start {
+        FeStart::Modal(resp) => {
+            if resp.params != *p {
+                return Err(FeError::ParamsMismatch);
+            }
+            let state = resp.state_at(0.0);
+            let o = resp.outputs(&state);
+            use Channel::*;
+            let q = [CarbodyZ, CarbodyPsi, Wheelset1Z, Wheelset2Z].map(|c| o.get(c));
+            let q_dot =
+                [CarbodyZDot, CarbodyPsiDot, Wheelset1ZDot, Wheelset2ZDot].map(|c| o.get(c));
+            let rail = |x| resp.rail_field(&state, x);
+            let start = TrainStart::Given {
+                rail: &rail,
+                q: &q,
+                q_dot: &q_dot,
+            };
+            simulate_train(p, &train, cfg, start, irregularity)?
         }
-    }
+        FeStart::StaticRail { initial } => {
+            initial.validate()?;
+            let st = StaticSolution::new(p)?;
+            let (l1, l2, l) = (p.vehicle.l1, p.vehicle.l2, p.axle_base());
+            let z = [st.carbody[0] + initial.z1, st.carbody[1] + initial.z2];
+            let dz = [initial.z1_dot, initial.z2_dot];
+            // z_0 = (l2 z_1 + l1 z_2) / L, psi = (z_2 - z_1) / L (paper, after eq. (5)).
+            let q = [
+                (l2 * z[0] + l1 * z[1]) / l,
+                (z[1] - z[0]) / l,
+                st.wheelset[0] + initial.wheelset_z1,
+                st.wheelset[1] + initial.wheelset_z2,
+            ];
+            let q_dot = [
+                (l2 * dz[0] + l1 * dz[1]) / l,
+                (dz[1] - dz[0]) / l,
+                initial.wheelset_z1_dot,
+                initial.wheelset_z2_dot,
+            ];
+            let rail = |x| (st.rail_field(x), [0.0; 4]);
+            let start = TrainStart::Given {
+                rail: &rail,
+                q: &q,
+                q_dot: &q_dot,
+            };
+            simulate_train(p, &train, cfg, start, irregularity)?
+        }
+    };
+    let lengths = p.oriented_lengths();
     Ok(FeSeries {
-        samples,
-        mesh,
-        dt: cfg.dt,
-        richardson: false,
-        end_deflection: solver.end_deflection(),
+        samples: series
+            .samples
+            .iter()
+            .map(|x| FeSample::of_wagon(x, lengths))
+            .collect(),
+        mesh: series.mesh,
+        dt: series.dt,
+        richardson: series.richardson,
+        end_deflection: series.end_deflection,
     })
 }

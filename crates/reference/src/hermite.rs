@@ -1,5 +1,6 @@
 //! The Hermite cubic beam element: the uniform mesh, the shape functions at a contact point,
-//! the element matrices, and the element's interior flexibility under a point load.
+//! the element matrices (those of the moving frame for the static start too), and the
+//! element's interior flexibility under a point load.
 //!
 //! On an element of length h with local coordinate r = (x - x_e) / h the four shape functions
 //! (DOFs z and z_x at both ends) are
@@ -21,7 +22,7 @@
 //! static flexibility under the load is then O(h^4) for every r (measured in
 //! docs/fe-validation-section.md).
 
-use super::banded::SymBand;
+use super::banded::{Band, SymBand};
 use super::fe::{FeConfig, FeError};
 use trackvehicle_model::Params;
 
@@ -40,13 +41,13 @@ pub struct Mesh {
 }
 
 impl Mesh {
-    /// The beam from `margin_behind` behind the trailing contact at t = 0 to `margin_ahead`
-    /// ahead of the leading contact at t_end, in whole elements; at most [`MAX_ELEMENTS`].
-    pub(super) fn new(p: &Params, cfg: &FeConfig) -> Result<Mesh, FeError> {
-        let [l1, l2] = p.oriented_lengths();
+    /// The beam from `margin_behind` behind the rearmost contact at t = 0 (train position
+    /// `rear`) to `margin_ahead` ahead of the leading one (`front`) at t_end at speed `v`, in
+    /// whole elements; at most [`MAX_ELEMENTS`].
+    pub(super) fn new(front: f64, rear: f64, v: f64, cfg: &FeConfig) -> Result<Mesh, FeError> {
         let h = cfg.element_length;
-        let x_min = ((l2 - cfg.margin_behind) / h).floor() * h;
-        let x_end = p.v * cfg.t_end + l1 + cfg.margin_ahead;
+        let x_min = ((rear - cfg.margin_behind) / h).floor() * h;
+        let x_end = v * cfg.t_end + front + cfg.margin_ahead;
         let elements = ((x_end - x_min) / h).ceil().max(3.0);
         // Also refuses NaN (a non-finite x_end).
         if elements.is_nan() || elements > MAX_ELEMENTS as f64 {
@@ -90,25 +91,35 @@ impl Mesh {
                 x_max: self.x_max(),
             });
         }
-        let (r, h) = (u - e, self.h);
-        let (r2, r3) = (r * r, r * r * r);
+        let r = u - e;
+        let (n, dn) = shape(r, self.h);
         Ok(ContactVector {
             first: 2 * e as usize,
             r,
-            n: [
-                1.0 - 3.0 * r2 + 2.0 * r3,
-                h * (r - 2.0 * r2 + r3),
-                3.0 * r2 - 2.0 * r3,
-                h * (r3 - r2),
-            ],
-            dn: [
-                6.0 * (r2 - r) / h,
-                1.0 - 4.0 * r + 3.0 * r2,
-                6.0 * (r - r2) / h,
-                3.0 * r2 - 2.0 * r,
-            ],
+            n,
+            dn,
         })
     }
+}
+
+/// The Hermite shape functions N(r) at local coordinate r on an element of length h and their
+/// x-derivatives dN/dx (module docs).
+fn shape(r: f64, h: f64) -> ([f64; 4], [f64; 4]) {
+    let (r2, r3) = (r * r, r * r * r);
+    (
+        [
+            1.0 - 3.0 * r2 + 2.0 * r3,
+            h * (r - 2.0 * r2 + r3),
+            3.0 * r2 - 2.0 * r3,
+            h * (r3 - r2),
+        ],
+        [
+            6.0 * (r2 - r) / h,
+            1.0 - 4.0 * r + 3.0 * r2,
+            6.0 * (r - r2) / h,
+            3.0 * r2 - 2.0 * r,
+        ],
+    )
 }
 
 /// N(x_i) and N'(x_i) on the four DOFs of the element holding contact point i.
@@ -193,6 +204,64 @@ pub(super) fn assemble(p: &Params, mesh: &Mesh) -> (SymBand, SymBand) {
     (mass, bending)
 }
 
+/// The element's convection and geometric matrices per unit coefficient, D_e = int N^T N' dx
+/// (row a the test function N_a, column b the trial N_b) and G_e = int N'^T N' dx, by 3-point
+/// Gauss-Legendre quadrature, exact for their integrands of degree 5 and 4.
+fn moving_frame_matrices(h: f64) -> ([[f64; 4]; 4], [[f64; 4]; 4]) {
+    let c = 0.5 * (0.6f64).sqrt();
+    let points = [
+        (0.5 - c, 5.0 / 18.0),
+        (0.5, 8.0 / 18.0),
+        (0.5 + c, 5.0 / 18.0),
+    ];
+    let (mut de, mut ge) = ([[0.0; 4]; 4], [[0.0; 4]; 4]);
+    for (r, w) in points {
+        let (n, dn) = shape(r, h);
+        for a in 0..4 {
+            for b in 0..4 {
+                de[a][b] += w * h * n[a] * dn[b];
+                ge[a][b] += w * h * dn[a] * dn[b];
+            }
+        }
+    }
+    (de, ge)
+}
+
+/// The moving-frame static operator of the rail and the convection matrix, on the same mesh.
+///
+/// In the frame xi = x - v t moving with the train, a steady rail u(xi) (z(x, t) = u(x - v t),
+/// so z_t = -v u', z_tt = v^2 u'') satisfies
+/// `E I u'''' + rho A v^2 u'' - k v u' + s u = sum_j delta(xi - xi_j) F_j`; Galerkin with the
+/// Hermite cubics (ends clamped) gives `A d = sum_j N(xi_j) F_j` with
+/// A = E I K_b + s M_1 - rho A v^2 G - k v D (M_1 = int N^T N, G and D of
+/// [`moving_frame_matrices`]). A is nonsymmetric (D is, up to the clamped ends' boundary terms,
+/// antisymmetric); its symmetric part E I K_b + s M_1 - rho A v^2 G is positive definite below
+/// the critical velocity. The clamped DOFs' rows and columns of A are the identity's. D is
+/// returned per unit coefficient, without clamping.
+pub(super) fn assemble_steady(p: &Params, mesh: &Mesh) -> (Band, Band) {
+    let (me, ke) = element_matrices(mesh.h);
+    let (de, ge) = moving_frame_matrices(mesh.h);
+    let (ei, s, v) = (p.ei(), p.track.s, p.v);
+    let (tension, convection) = (p.rho_a() * v * v, p.track.k * v);
+    let n = mesh.dofs();
+    let (mut a, mut d) = (Band::zeros(n, 3), Band::zeros(n, 3));
+    for e in 0..mesh.elements {
+        for i in 0..4 {
+            for j in 0..4 {
+                let (row, col) = (2 * e + i, 2 * e + j);
+                let value =
+                    ei * ke[i][j] + s * me[i][j] - tension * ge[i][j] - convection * de[i][j];
+                a.add(row, col, value);
+                d.add(row, col, de[i][j]);
+            }
+        }
+    }
+    for dof in [0, 1, n - 2, n - 1] {
+        a.clamp(dof);
+    }
+    (a, d)
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -245,5 +314,44 @@ mod tests {
         // Mid-element: (1/4)^3 = 1/64, i.e. h^3 / (192 E I); the slope vanishes there.
         let (b, db) = at(0.125);
         assert!((b - 1.0 / 64.0).abs() < 1e-15 && db.abs() < 1e-15);
+    }
+
+    #[test]
+    fn moving_frame_matrices_integrate_by_parts() {
+        let h = 0.3;
+        let (de, ge) = moving_frame_matrices(h);
+        // int N_a N_b' + int N_a' N_b = [N_a N_b] over the element: only the end values
+        // (value DOFs 0 and 2) are non-zero there, -1 at the left end, +1 at the right.
+        for a in 0..4 {
+            for b in 0..4 {
+                let boundary = match (a, b) {
+                    (0, 0) => -1.0,
+                    (2, 2) => 1.0,
+                    _ => 0.0,
+                };
+                assert!((de[a][b] + de[b][a] - boundary).abs() < 1e-15, "{a} {b}");
+            }
+        }
+        // The textbook geometric stiffness G_e = (1 / 30 h) [36, 3h, -36, 3h; 3h, 4h^2, -3h,
+        // -h^2; ...] (Przemieniecki, Theory of Matrix Structural Analysis, ch. 15), entry by
+        // entry.
+        let g = |x: f64| x / (30.0 * h);
+        let want = [
+            [g(36.0), g(3.0 * h), g(-36.0), g(3.0 * h)],
+            [g(3.0 * h), g(4.0 * h * h), g(-3.0 * h), g(-h * h)],
+            [g(-36.0), g(-3.0 * h), g(36.0), g(-3.0 * h)],
+            [g(3.0 * h), g(-h * h), g(-3.0 * h), g(4.0 * h * h)],
+        ];
+        for a in 0..4 {
+            for b in 0..4 {
+                assert!((ge[a][b] - want[a][b]).abs() < 1e-13, "{a} {b}");
+            }
+        }
+        // w = x^2 on [0, h], DOFs (0, 0, h^2, 2h): w^T D w = int w w' = h^4 / 2.
+        let w = [0.0, 0.0, h * h, 2.0 * h];
+        let quad: f64 = (0..4)
+            .map(|a| (0..4).map(|b| w[a] * de[a][b] * w[b]).sum::<f64>())
+            .sum();
+        assert!((quad - h.powi(4) / 2.0).abs() < 1e-16, "{quad}");
     }
 }

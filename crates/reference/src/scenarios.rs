@@ -1,6 +1,8 @@
 //! Reference scenarios for the forced response, run on the finite-element solver of `fe.rs`:
 //! a cosine dip in the rail surface rolled over by both wheels ([`cosine_dip`]), and the
-//! physical release from the static state with the vehicle displaced ([`release`]). Their
+//! physical release from the static state with the vehicle displaced ([`release`]); the same
+//! for any train ([`train_cosine_dip`], [`train_release`]), from the finite element's own
+//! static state. Their
 //! converged values and error estimates are in docs/validation.md ("Finite-element reference
 //! for the cosine dip"); `examples/fe_dip.rs` measures them.
 //!
@@ -8,7 +10,7 @@
 //!
 //! ```text
 //! r(x) = (d / 2) (1 - cos(2 pi (x - x0) / L_d))   for x0 <= x <= x0 + L_d,  0 elsewhere,
-//! r_i(t) = r(v t + L_i),   dr_i/dt = v r'(v t + L_i).
+//! r_i(t) = r(v t + L_i),   dr_i/dt = v r'(v t + L_i)   (a train's wheel j: L_j = X_j).
 //! ```
 //!
 //! r is C^1 (r' vanishes at both ends of the dip), r'' jumps there, and so does F_i'' (by
@@ -28,6 +30,8 @@
 //! (0.35 N at h = 0.05 m with the interior flexibility, against a dip response of 45 kN).
 
 use super::fe::{simulate, FeConfig, FeError, FeSample, FeSeries, FeStart, SmoothRail};
+use super::statics::FeStatics;
+use super::train::{simulate_train, FeTrain, TrainSeries, TrainStart};
 use trackvehicle_model::{InitialOffsets, Params, StaticSolution};
 
 /// A cosine dip in the rail surface at a fixed track position (module docs).
@@ -45,10 +49,16 @@ pub struct CosineDip {
 impl CosineDip {
     /// The dip that the leading wheel reaches `delay` seconds after release: x0 = v delay + l1.
     pub fn reached_after(p: &Params, delay: f64, depth: f64, length: f64) -> CosineDip {
+        CosineDip::reached_by(p.v, p.oriented_lengths()[0], delay, depth, length)
+    }
+
+    /// The dip that a wheel at train position `front` [m] reaches `delay` seconds after
+    /// release at speed v: x0 = v delay + front (for a train, its leading wheel's X).
+    pub fn reached_by(v: f64, front: f64, delay: f64, depth: f64, length: f64) -> CosineDip {
         CosineDip {
             depth,
             length,
-            x0: p.v * delay + p.oriented_lengths()[0],
+            x0: v * delay + front,
         }
     }
 
@@ -88,9 +98,15 @@ impl CosineDip {
     /// The irregularity under the wheels of a vehicle with parameters `p`:
     /// r_i(t) = r(v t + L_i), dr_i/dt = v r'(v t + L_i).
     pub fn under_wheels(&self, p: &Params) -> impl Fn(usize, f64) -> (f64, f64) {
-        let (dip, v, lengths) = (*self, p.v, p.oriented_lengths());
+        self.under_train(p.v, &p.oriented_lengths())
+    }
+
+    /// The irregularity under the wheels at train positions `wheel_x` at speed v:
+    /// r_j(t) = r(v t + X_j), dr_j/dt = v r'(v t + X_j).
+    pub fn under_train(&self, v: f64, wheel_x: &[f64]) -> impl Fn(usize, f64) -> (f64, f64) {
+        let (dip, wheel_x) = (*self, wheel_x.to_vec());
         move |wheel, t| {
-            let (r, slope) = dip.profile(v * t + lengths[wheel]);
+            let (r, slope) = dip.profile(v * t + wheel_x[wheel]);
             (r, v * slope)
         }
     }
@@ -237,6 +253,74 @@ pub fn release(p: &Params, initial: &InitialOffsets, cfg: &FeConfig) -> Result<F
         p,
         cfg,
         FeStart::StaticRail { initial: *initial },
+        &SmoothRail,
+    )
+}
+
+/// A train's dip run: the series and the static contact forces of the finite element's own
+/// static state on the same mesh ([`FeStatics`], smooth rail).
+#[derive(Debug, Clone, PartialEq)]
+pub struct TrainDipResponse {
+    /// The run, absolute (F_j, q, ... as [`simulate_train`] records them).
+    pub series: TrainSeries,
+    /// c_j0 of [`FeStatics`] [N], wheel by wheel.
+    pub static_force: Vec<f64>,
+}
+
+impl TrainDipResponse {
+    /// The dynamic contact force F_j - c_j0 of each wheel over every recorded sample.
+    pub fn dynamic_force(&self) -> Vec<SignalStats> {
+        let t: Vec<f64> = self.series.samples.iter().map(|x| x.t).collect();
+        (0..self.static_force.len())
+            .map(|j| {
+                let f: Vec<f64> = self
+                    .series
+                    .samples
+                    .iter()
+                    .map(|x| x.contact_force[j] - self.static_force[j])
+                    .collect();
+                SignalStats::of(&t, &f)
+            })
+            .collect()
+    }
+}
+
+/// Rolls `train` over `dip` (module docs; every wheel meets the same fixed-track dip at its
+/// own time): from the finite element's static state without offsets
+/// ([`TrainStart::EQUILIBRIUM`]), to `cfg.t_end`, with the settings of `cfg` (Richardson
+/// extrapolation included).
+pub fn train_cosine_dip(
+    p: &Params,
+    train: &FeTrain,
+    dip: &CosineDip,
+    cfg: &FeConfig,
+) -> Result<TrainDipResponse, FeError> {
+    dip.validate()?;
+    let static_force = FeStatics::new(p, train, cfg)?.contact_force;
+    let irregularity = dip.under_train(p.v, &train.wheel_x);
+    let series = simulate_train(p, train, cfg, TrainStart::EQUILIBRIUM, &irregularity)?;
+    Ok(TrainDipResponse {
+        series,
+        static_force,
+    })
+}
+
+/// The physical release of `train`: the rail at rest in its static bowl, the train at static
+/// equilibrium (both the finite element's own, [`TrainStart::Static`]) displaced by `offset`
+/// with the rates `rate` (each empty for zero, or one value per degree of freedom), a smooth
+/// rail.
+pub fn train_release(
+    p: &Params,
+    train: &FeTrain,
+    offset: &[f64],
+    rate: &[f64],
+    cfg: &FeConfig,
+) -> Result<TrainSeries, FeError> {
+    simulate_train(
+        p,
+        train,
+        cfg,
+        TrainStart::Static { offset, rate },
         &SmoothRail,
     )
 }
