@@ -143,6 +143,16 @@ impl ContactVector {
         (0..4).map(|k| self.dn[k] * d[self.first + k]).sum()
     }
 
+    /// The first of the element's four global DOFs.
+    pub(super) fn first(&self) -> usize {
+        self.first
+    }
+
+    /// N on the element's four DOFs.
+    pub(super) fn shape(&self) -> &[f64; 4] {
+        &self.n
+    }
+
     /// out += f N.
     pub(super) fn scatter(&self, f: f64, out: &mut [f64]) {
         for k in 0..4 {

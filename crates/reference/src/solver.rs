@@ -13,12 +13,16 @@
 //! ```
 //!
 //! with the effective matrix constant, factored once (banded Cholesky). Each step makes one
-//! banded solve with N + 1 right-hand sides (N wheels): for the predictor Dd* (loads left out)
-//! and for the responses G_j = Keff^-1 N_j(x_j(t_{n+1})) to unit loads at the contact points,
-//! so Dd = Dd* + sum_j G_j F_j. The vehicle does the same with its effective matrix
+//! banded solve, for the predictor Dd* (loads left out); the responses G_j = Keff^-1 N_j to unit
+//! loads at the contact points (Dd = Dd* + sum_j G_j F_j) are combinations of the columns of
+//! Keff^-1 at the DOFs of the elements under the wheels, G_j = sum_l N_j,l Keff^-1 e_{k_j + l}.
+//! Those columns are kept while a wheel is on the element and solved for when it enters a new
+//! one (two new columns per wheel every h / (v dt) steps, 67 with the defaults), so a step costs
+//! one solve whatever N. The vehicle does the same with its effective matrix
 //! K_v + (2/dt) C_v + (4/dt^2) M_v, inverted once: Dq = Dq* - sum_j H e_{w_j} F_j. The N contact
 //! laws at t_{n+1} then give an N x N system for F_1 .. F_N (a Schur complement onto the
-//! contacts): the coupling is exactly implicit.
+//! contacts, its beam part N_i^T Keff^-1 N_j from the same columns): the coupling is exactly
+//! implicit.
 
 use nalgebra::{DMatrix, DVector};
 
@@ -70,11 +74,12 @@ pub struct FeSolver<'a> {
     bubble: Vec<f64>,
     bubble_rate: Vec<f64>,
     end_deflection: f64,
-    // Work: a vector, the contact vectors at t_{n+1}, and the step's right-hand sides
-    // ([0] the increment predictor, [1 + j] the unit-load response G_j).
+    // Work: a vector, the contact vectors at t_{n+1}, the increment predictor Dd*, and the
+    // columns of Keff^-1 at the loaded elements' DOFs.
     work: Vec<f64>,
     next: Vec<ContactVector>,
-    rhs: Vec<Vec<f64>>,
+    pred: Vec<f64>,
+    columns: Columns,
 }
 
 impl<'a> FeSolver<'a> {
@@ -153,7 +158,8 @@ impl<'a> FeSolver<'a> {
             bubble_rate: vec![0.0; wheels],
             end_deflection,
             work: vec![0.0; n],
-            rhs: vec![vec![0.0; n]; wheels + 1],
+            pred: vec![0.0; n],
+            columns: Columns::new(wheels),
         };
         solver.initial_accelerations(c)?;
         Ok(solver)
@@ -178,7 +184,7 @@ impl<'a> FeSolver<'a> {
             self.bubble_rate[j] = beta_rate * self.force[j];
         }
         // M d'' = sum N_j F_j - c M d' - K d.
-        let rhs = &mut self.rhs[0];
+        let rhs = &mut self.pred;
         self.stiffness.mul_into(&self.d, &mut self.work);
         self.mass.mul_into(&self.vd, rhs);
         for k in 0..self.ad.len() {
@@ -258,9 +264,9 @@ impl<'a> FeSolver<'a> {
         }
         let n = self.d.len();
         // Beam: Keff Dd = M ((4/dt + c) d' + d'') - K d + sum_j N_j F_j. The predictor Dd*
-        // (loads left out) and the responses G_j = Keff^-1 N_j to unit loads at the contact
-        // points come from one banded solve with N + 1 right-hand sides.
-        let (pred, gs) = self.rhs.split_first_mut().expect("N + 1 right-hand sides");
+        // (loads left out) from one banded solve; the responses G_j = Keff^-1 N_j to unit loads
+        // at the contact points from the kept columns of Keff^-1.
+        let pred = &mut self.pred;
         for k in 0..n {
             self.work[k] = self.mass_rate * self.vd[k] + self.ad[k];
         }
@@ -269,11 +275,8 @@ impl<'a> FeSolver<'a> {
         for k in 0..n {
             pred[k] -= self.work[k];
         }
-        for (g, c) in gs.iter_mut().zip(&self.next) {
-            g.iter_mut().for_each(|x| *x = 0.0);
-            c.scatter(1.0, g);
-        }
-        self.keff.solve_all(&mut self.rhs);
+        self.keff.solve_in_place(pred);
+        self.columns.update(&self.next, &self.keff, n);
         // Vehicle: Keff_v Dq = f - K_v q + M_v ((4/dt) q' + q'') + C_v q' - sum_j e_{w_j} F_j;
         // the predictor Dq* and the response -H e_{w_j} to a unit contact force F_j.
         let rv = &self.fg - &self.kv * &self.y
@@ -298,22 +301,31 @@ impl<'a> FeSolver<'a> {
                 + self.bubble_rate[i]
                 - r_dot;
             let e = s_h * gap + k_h * gap_rate;
-            b[i] = kappa * dy_star[dof] - q_dot(&self.rhs[0]) + e;
+            b[i] = kappa * dy_star[dof] - q_dot(&self.pred) + e;
             for j in 0..wheels {
-                a[(i, j)] +=
-                    kappa * self.keff_v_inv[(dof, self.wheel_dof[j])] + q_dot(&self.rhs[1 + j]);
+                // q_i . G_j = sum_l N_j,l q_i . (Keff^-1 e_{k_j + l}).
+                let n_j = self.next[j].shape();
+                let beam: f64 = (0..4).map(|l| n_j[l] * q_dot(self.columns.of(j, l))).sum();
+                a[(i, j)] += kappa * self.keff_v_inv[(dof, self.wheel_dof[j])] + beam;
             }
             a[(i, i)] += kappa * self.bubble_flexibility(c).0;
         }
         let f = a.lu().solve(&b).ok_or(FeError::SingularContact { t: t1 })?;
         // Newmark update from the increments (the increment, not the new displacement, is
         // solved for: c4 (d_{n+1} - d_n) would lose digits to cancellation at small dt).
-        let (pred, gs) = self.rhs.split_first().expect("N + 1 right-hand sides");
-        for k in 0..n {
-            let mut dd = pred[k];
-            for (g, fj) in gs.iter().zip(f.iter()) {
-                dd += g[k] * fj;
+        // Dd = Dd* + sum_j F_j G_j into `work`.
+        self.work.copy_from_slice(&self.pred);
+        for j in 0..wheels {
+            let n_j = self.next[j].shape();
+            for l in 0..4 {
+                let coef = f[j] * n_j[l];
+                for (w, g) in self.work.iter_mut().zip(self.columns.of(j, l)) {
+                    *w += coef * g;
+                }
             }
+        }
+        for k in 0..n {
+            let dd = self.work[k];
             let a1 = c4 * dd - 2.0 * c2 * self.vd[k] - self.ad[k];
             self.vd[k] += 0.5 * dt * (self.ad[k] + a1);
             self.ad[k] = a1;
@@ -336,6 +348,80 @@ impl<'a> FeSolver<'a> {
         std::mem::swap(&mut self.contacts, &mut self.next);
         self.step += 1;
         Ok(())
+    }
+}
+
+/// The columns of Keff^-1 (symmetric: its rows too) at the DOFs of the elements under the
+/// wheels (module docs), and for each wheel where its element's four are.
+struct Columns {
+    dofs: Vec<usize>,
+    cols: Vec<Vec<f64>>,
+    /// Per wheel: the first DOF of its element and the indices of its four columns.
+    slots: Vec<(usize, [usize; 4])>,
+    spare: Vec<Vec<f64>>,
+}
+
+impl Columns {
+    fn new(wheels: usize) -> Columns {
+        Columns {
+            dofs: Vec::new(),
+            cols: Vec::new(),
+            slots: vec![(usize::MAX, [0; 4]); wheels],
+            spare: Vec::new(),
+        }
+    }
+
+    /// Keeps the columns the wheels' elements `contacts` need, solving for the missing ones
+    /// (several at once) and dropping those no wheel needs any more.
+    fn update(&mut self, contacts: &[ContactVector], keff: &BandCholesky, n: usize) {
+        if contacts
+            .iter()
+            .zip(&self.slots)
+            .all(|(c, s)| c.first() == s.0)
+        {
+            return;
+        }
+        let mut needed: Vec<usize> = contacts
+            .iter()
+            .flat_map(|c| c.first()..c.first() + 4)
+            .collect();
+        needed.sort_unstable();
+        needed.dedup();
+        let mut k = 0;
+        while k < self.dofs.len() {
+            if needed.binary_search(&self.dofs[k]).is_ok() {
+                k += 1;
+            } else {
+                self.dofs.swap_remove(k);
+                self.spare.push(self.cols.swap_remove(k));
+            }
+        }
+        let missing: Vec<usize> = needed
+            .iter()
+            .copied()
+            .filter(|d| !self.dofs.contains(d))
+            .collect();
+        let mut fresh: Vec<Vec<f64>> = missing
+            .iter()
+            .map(|&d| {
+                let mut col = self.spare.pop().unwrap_or_else(|| vec![0.0; n]);
+                col.iter_mut().for_each(|x| *x = 0.0);
+                col[d] = 1.0;
+                col
+            })
+            .collect();
+        keff.solve_all(&mut fresh);
+        self.dofs.extend(missing);
+        self.cols.extend(fresh);
+        for (slot, c) in self.slots.iter_mut().zip(contacts) {
+            let index = |d: usize| self.dofs.iter().position(|&x| x == d).expect("kept");
+            *slot = (c.first(), [0, 1, 2, 3].map(|l| index(c.first() + l)));
+        }
+    }
+
+    /// Column l of wheel j's element.
+    fn of(&self, wheel: usize, l: usize) -> &[f64] {
+        &self.cols[self.slots[wheel].1[l]]
     }
 }
 
