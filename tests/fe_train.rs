@@ -354,14 +354,15 @@ fn the_coach_over_the_dip_converges_with_mesh_and_step() {
     // about d12 / 3 = 6 N (1e-4) of the converged one, far inside issue 10's 1 %.
     assert!(d12 < d01 / 3.0, "{d01} {d12}");
     assert!(d12 < 4e-4 * peaks[2], "{d12} of {}", peaks[2]);
-    // The peak itself (the last wheel 1.6 ms after it leaves the dip): 75722.2, 75725.2,
-    // 75728.1 N measured, changes of 3.0 N (4e-5) per halving that do not shrink yet: they
-    // come from the step (the mesh alone moves it by 0.03 N from h = 0.1 to 0.025 at
-    // dt = 1e-4), from where the dip's corners (r'' jumps there) fall between the time grid's
-    // points, which changes with dt (scenarios.rs, the wagon's dip tests hold its ends on the
-    // grid; the coach's wheel spacings do not allow that at 30 m/s).
+    // The peak itself (the last wheel, 1.6 ms after it leaves the dip) on the coarse grid:
+    // 75722.2, 75725.2, 75728.1 N measured, changes of 3.0 N (4e-5) per halving that do not
+    // shrink yet. They come from the step, not the mesh (h = 0.1 -> 0.025 at dt = 1e-4 moves
+    // it by 0.03 N): the peak rides on the ringing that the dip's corners excite (r'' jumps
+    // there), sampled between grid points. Steps holding every corner on the grid (1/6000 s
+    // and its halvings for the coach's spacings at 30 m/s) do not help, the peak being after
+    // the corner: it moved by 1.9 N, 8.7 N.
     assert!((peaks[2] - peaks[1]).abs() < 6e-5 * peaks[2], "{peaks:?}");
-    // The dip moves each wheel's force by a third of its static load and more.
+    // The dip moves a wheel's force by more than 60 % of its static load (69 % measured).
     assert!(peaks[2] > 0.6 * runs[2].static_force[0], "{peaks:?}");
 }
 
