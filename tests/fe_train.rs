@@ -424,3 +424,33 @@ fn starts_and_trains_of_the_wrong_shape_are_refused() {
     let err = FeStatics::new(&p, &bad, &cfg).unwrap_err();
     assert!(err.to_string().contains("allowed is"), "{err}");
 }
+
+/// The 4-coach train over the same dip (16 wheels, 40 degrees of freedom, 3.4 s until its last
+/// wheel has left the dip): slow in the test profile, so run on request
+/// (`cargo test --test fe_train -- --ignored`), for the comparison with the closed form's
+/// forced response of a general vehicle once that exists.
+#[test]
+#[ignore]
+fn the_train_over_the_dip_runs_to_the_end() {
+    let p = Params::default();
+    let t = train("train4");
+    let ft = FeTrain::from_train(&t, &p);
+    let dip = CosineDip::reached_by(p.v, ft.wheel_x[0], 0.05, 1e-3, 1.0);
+    let span = ft.wheel_x[0] - ft.wheel_x[ft.wheel_x.len() - 1];
+    let t_end = 0.05 + (span + 1.0) / p.v + 0.05;
+    let start = std::time::Instant::now();
+    let r = train_cosine_dip(&p, &ft, &dip, &config(0.1, 5e-5, t_end)).unwrap();
+    let stats = r.dynamic_force();
+    eprintln!(
+        "{} wheels, {:.2} s simulated in {:?}; peak dF per wheel {:?}",
+        stats.len(),
+        t_end,
+        start.elapsed(),
+        stats.iter().map(|s| s.peak().round()).collect::<Vec<_>>()
+    );
+    assert!(all_finite(&r.series));
+    // Every wheel meets the dip: its force swings by more than half its static load.
+    for (s, c) in stats.iter().zip(&r.static_force) {
+        assert!(s.peak() > 0.5 * c, "{} of {c}", s.peak());
+    }
+}
