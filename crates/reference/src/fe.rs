@@ -28,8 +28,9 @@
 //! **Time stepping** (`solver.rs`). Newmark's average acceleration (the trapezoidal rule) on the
 //! whole system, implicit in the contact: at t_{n+1} the beam and vehicle equations and every
 //! contact law hold, with d' = 2 (d_{n+1} - d_n) / dt - d_n'. The constant banded effective
-//! beam matrix is factored once; each step makes one banded solve with N + 1 right-hand sides
-//! (three for the wagon) and an N x N solve for the contact forces. Second order in dt; Richardson extrapolation
+//! beam matrix is factored once; each step makes one banded solve (the unit-load responses
+//! come from kept columns of its inverse) and an N x N solve for the contact forces (2 x 2 for
+//! the wagon). Second order in dt; Richardson extrapolation
 //! (4 y_{dt/2} - y_dt) / 3 is available ([`FeConfig::richardson`]).
 //!
 //! **Accuracy** (docs/fe-validation-section.md). A point load inside a Hermite element feels
