@@ -454,3 +454,80 @@ fn the_train_over_the_dip_runs_to_the_end() {
         assert!(s.peak() > 0.5 * c, "{} of {c}", s.peak());
     }
 }
+
+/// The closed-form free response of the bogie coach (train/response.rs) against the
+/// finite-element reference released from the same state (the rail of the modes, every degree
+/// of freedom's offset and velocity): every degree of freedom and contact force over 0.4 s,
+/// interior flexibility and Richardson extrapolation, two meshes. The error must fall with the
+/// mesh and end within 1e-4 of the dynamic amplitude (issue 10's bar). Measured: degrees of
+/// freedom 6.7e-6 then 4.3e-7 of their amplitude, contact forces 2.7e-4 then 5.4e-5 (the
+/// element's O(h^4) static error felt at the passing frequency, as for the wagon).
+#[test]
+fn the_coachs_free_response_is_the_finite_element_one() {
+    use trackvehicle::model::train::{TrainChannel, TrainResponse};
+    let t = train("coach");
+    let p = Params::default();
+    let n = t.dofs.len();
+    // Bodies 1 to 3 mm and mrad, wheelsets 0.2 mm, velocities 1 to 2 cm/s: every mode moves.
+    let offsets: Vec<f64> = (0..2 * n)
+        .map(|k| {
+            let d = k % n;
+            let size = if t.dofs[d].ends_with(".Z") {
+                2e-4
+            } else {
+                2e-3
+            };
+            let size = if k < n { size } else { 10.0 * size };
+            size * (1.0 + 0.37 * k as f64).sin()
+        })
+        .collect();
+    let response = TrainResponse::new(&t, &p, &offsets).expect("solved");
+    let channels = response.channels().to_vec();
+    let dof = |d: usize| {
+        channels
+            .iter()
+            .position(|c| *c == TrainChannel::Dof { dof: d, order: 0 })
+            .expect("a dof")
+    };
+    let force = |j: usize| {
+        channels
+            .iter()
+            .position(|c| *c == TrainChannel::ContactF { wheel: j })
+            .expect("a wheel")
+    };
+    let start = response.state_at(0.0);
+    let y0 = response.outputs(&start);
+    let q: Vec<f64> = (0..n).map(|d| y0[dof(d)]).collect();
+    let q_dot: Vec<f64> = (0..n).map(|d| offsets[n + d]).collect();
+    let rail = |xi: f64| response.rail_field(&start, xi);
+    let fe = FeTrain::from_train(&t, &p);
+    let mut errors = Vec::new();
+    for (h, dt) in [(0.2, 1e-4), (0.1, 5e-5)] {
+        let cfg = FeConfig {
+            richardson: true,
+            ..config(h, dt, 0.4)
+        };
+        let start = TrainStart::Given {
+            rail: &rail,
+            q: &q,
+            q_dot: &q_dot,
+        };
+        let s = simulate_train(&p, &fe, &cfg, start, &SmoothRail).expect("simulated");
+        let (mut eq, mut aq, mut ef, mut af) = (0.0f64, 0.0f64, 0.0f64, 0.0f64);
+        for x in &s.samples {
+            let y = response.outputs(&response.state_at(x.t));
+            for d in 0..n {
+                eq = eq.max((x.q[d] - y[dof(d)]).abs());
+                aq = aq.max((y[dof(d)] - response.statics.q[d]).abs());
+            }
+            for j in 0..t.wheels.len() {
+                ef = ef.max((x.contact_force[j] - y[force(j)]).abs());
+                af = af.max((y[force(j)] - response.statics.contact_force[j]).abs());
+            }
+        }
+        errors.push((eq / aq, ef / af));
+    }
+    let (coarse, fine) = (errors[0], errors[1]);
+    assert!(fine.0 < coarse.0 && fine.1 < coarse.1, "{errors:?}");
+    assert!(fine.0 < 1e-4 && fine.1 < 1e-4, "{errors:?}");
+}

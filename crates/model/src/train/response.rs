@@ -421,6 +421,32 @@ impl TrainResponse {
         [z, z_t]
     }
 
+    /// The rail field at moving-frame position xi at the state's time: `[d^n z / d xi^n, n = 0..3]`
+    /// and the same for the moving-frame time derivative d/dt at fixed xi (the layout of the
+    /// wagon's [`crate::FreeResponse::rail_field`]).
+    pub fn rail_field(&self, state: &TrainState, xi: f64) -> ([f64; 4], [f64; 4]) {
+        let mut z = [0.0; 4];
+        let mut dt = [0.0; 4];
+        for (l, x) in self.wheel_x.iter().enumerate() {
+            let g = self.static_beam.green(xi - x);
+            for n in 0..4 {
+                z[n] += g[n].re * self.statics.contact_force[l];
+            }
+        }
+        for (rep, q) in self.reps.iter().zip(&state.q64) {
+            let q = q * rep.weight;
+            for (x, f) in self.wheel_x.iter().zip(&rep.force) {
+                let g = rep.beam.green(xi - x);
+                for n in 0..4 {
+                    let a = q * f * g[n];
+                    z[n] += a.re;
+                    dt[n] += (a * rep.w).re;
+                }
+            }
+        }
+        (z, dt)
+    }
+
     /// The vehicle modes with their amplitudes at t = 0 (the representatives, Im w >= 0).
     pub fn modal_amplitudes(&self) -> Vec<(C64, C64)> {
         self.reps.iter().map(|r| (r.w, r.a0)).collect()
