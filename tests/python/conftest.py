@@ -49,7 +49,10 @@ HERE = Path(__file__).resolve().parent
 REPO = HERE.parent.parent
 FMU = REPO / "dist" / "TrackVehicle.fmu"
 COMPANIONS = ("TrackIrregularity", "SkyhookController")
-FMUS = [FMU] + [REPO / "dist" / f"{name}.fmu" for name in COMPANIONS]
+# The shipped configurations scripts/build-fmu exports (TrackVehicleTrain.fmu's binary each).
+EXPORTED = ("coach", "freight", "train4")
+FMUS = ([FMU] + [REPO / "dist" / f"{name}.fmu" for name in COMPANIONS]
+        + [REPO / "dist" / f"{name}.fmu" for name in EXPORTED])
 CLI = REPO / "target" / "release" / "trackvehicle"
 
 # FMI 2.0 status codes.
@@ -67,7 +70,7 @@ PAPER_RELEASE = {"initial.z1": 0.01, "initial.z2": 0.005}
 def _sources() -> list[Path]:
     """Everything the FMUs are built from."""
     files = [REPO / "Cargo.toml", REPO / "Cargo.lock", REPO / "scripts" / "build-fmu"]
-    for folder in ("src", "crates", "fmu-template", "modelDescription"):
+    for folder in ("src", "crates", "fmu-template", "modelDescription", "configs"):
         files += [p for p in (REPO / folder).rglob("*") if p.is_file()]
     return [p for p in files if p.exists()]
 
