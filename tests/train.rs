@@ -469,14 +469,6 @@ fn two_distant_coaches_have_the_single_coachs_spectrum_twice() {
             .count()
     };
     for m in single.modes.iter().filter(|m| away(m.w)) {
-        for o in &both.modes {
-            let d = (o.w - m.w).norm() / m.w.norm();
-            if d < 1e-4 {
-                println!("single {} pair {} rel {d:e}", m.w, o.w);
-            }
-        }
-    }
-    for m in single.modes.iter().filter(|m| away(m.w)) {
         assert_eq!(
             near(&both.modes, m.w),
             2 * near(&single.modes, m.w),
@@ -489,4 +481,53 @@ fn two_distant_coaches_have_the_single_coachs_spectrum_twice() {
         both.modes.iter().filter(|m| away(m.w)).count(),
     );
     assert_eq!(b, 2 * a);
+}
+
+/// The four-coach train (16 wheels, 40 degrees of freedom, clusters of four near-equal roots
+/// and the deflated determinant far below the smallest double): every zero of the region found
+/// and counted, conjugate-closed, each one's vector a null vector of the characteristic matrix
+/// (plugged back), 80 vehicle modes, and each coach's carbody bounce and pitch four times within
+/// 1e-3 of the single coach's (the coaches, 26 m apart, feel each other only through the rail).
+#[test]
+fn the_four_coach_train_has_every_zero_of_its_region() {
+    let p = Params::default();
+    let train = Train::new(&config("train4"));
+    let s = train.spectrum(&p).expect("solved");
+    assert_eq!(s.count, s.modes.len());
+    let vehicle = s
+        .modes
+        .iter()
+        .filter(|m| m.kind == ModeKind::Vehicle)
+        .count();
+    assert_eq!(vehicle, 2 * train.dofs.len());
+    let mut worst = 0.0f64;
+    for m in &s.modes {
+        let conjugates = s
+            .modes
+            .iter()
+            .filter(|o| (o.w - m.w.conj()).norm() <= 1e-9 * m.w.norm())
+            .count();
+        assert!(conjugates >= 1, "{} has no conjugate", m.w);
+        let a = train.characteristic_matrix(&p, m.w).expect("formed");
+        let v = nalgebra::DVector::from_column_slice(&m.shape);
+        let residual = (&a * &v).norm() / (a.norm() * v.norm());
+        worst = worst.max(residual);
+    }
+    // A run of roots closer than 1e-8 relative (a cluster) shares one null space, taken at its
+    // first member: the run's spread bounds the residual of the others (measured 2.9e-11, in
+    // the wheelsets' cluster of eight near 39.7 Hz; isolated zeros 1e-15).
+    assert!(worst < 1e-10, "residual {worst:e}");
+    let single = Train::new(&config("coach")).spectrum(&p).expect("solved");
+    for m in single
+        .modes
+        .iter()
+        .filter(|m| m.dominant == "coach.carbody" && m.w.im > 0.0)
+    {
+        let near = s
+            .modes
+            .iter()
+            .filter(|o| (o.w - m.w).norm() <= 1e-3 * m.w.norm())
+            .count();
+        assert_eq!(near, 4, "{}", m.w);
+    }
 }
