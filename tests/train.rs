@@ -169,7 +169,7 @@ fn a_coupled_train_is_in_equilibrium_as_a_whole() {
     let couplers: Vec<f64> = st
         .element_force
         .iter()
-        .filter(|(n, _)| n.starts_with("couplers"))
+        .filter(|(n, _)| n.starts_with("coupler"))
         .map(|(_, f)| *f)
         .collect();
     assert_eq!(couplers.len(), 3);
