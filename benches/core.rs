@@ -145,5 +145,46 @@ fn forced(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, spectrum, characteristic, stepping, forced);
+/// A shipped configuration, assembled.
+fn train(name: &str) -> trackvehicle::model::train::Train {
+    let path = format!("{}/configs/{name}.json", env!("CARGO_MANIFEST_DIR"));
+    let text = std::fs::read_to_string(path).expect("a shipped configuration");
+    let c = trackvehicle::model::config::TrainConfig::from_json(&text).expect("valid");
+    trackvehicle::model::train::Train::new(&c)
+}
+
+/// The general vehicle (issue 10): every zero with its count for the coach and the freight
+/// wagon, and one exact step of the coach's free response with every channel.
+fn trains(c: &mut Criterion) {
+    use trackvehicle::model::train::TrainResponse;
+    let p = Params::default();
+    let mut g = c.benchmark_group("train");
+    g.sample_size(10);
+    for name in ["coach", "freight"] {
+        let t = train(name);
+        g.bench_function(format!("spectrum, {name}"), |b| {
+            b.iter(|| t.spectrum(black_box(&p)).unwrap())
+        });
+    }
+    let t = train("coach");
+    let mut offsets = vec![0.0; 2 * t.dofs.len()];
+    offsets[0] = 0.01;
+    let r = TrainResponse::new(&t, &p, &offsets).unwrap();
+    let mut out = vec![0.0; r.channels().len()];
+    let mut s = r.state_at(0.0);
+    g.sample_size(100);
+    g.bench_function("coach step_1ms_and_all_outputs", |b| {
+        b.iter(|| {
+            s.step(black_box(1e-3)).unwrap();
+            if s.time() > 5.0 {
+                s = r.state_at(0.0);
+            }
+            r.outputs_into(black_box(&s), &mut out);
+            out[0]
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, spectrum, characteristic, stepping, forced, trains);
 criterion_main!(benches);
