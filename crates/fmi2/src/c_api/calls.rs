@@ -88,7 +88,7 @@ pub unsafe fn instantiate<M: FmuModel>(
         let ours = model.token();
         if token != ours {
             return refuse(format!(
-                "fmuGUID = {token:?} does not match this FMU's instantiation token {ours} (a modelDescription.xml from another build?)"
+                "fmuGUID = {token:?} does not match this FMU's instantiation token {ours} (a modelDescription.xml from another build, or resources of another definition?)"
             ));
         }
         // SAFETY: checked non-null above.
