@@ -23,13 +23,16 @@
 
 #![forbid(unsafe_code)]
 
+mod units;
+pub use units::UNITS;
+
 use std::collections::HashMap;
 use std::path::Path;
 use std::sync::Mutex;
 
 use trackvehicle_fmi2::fmu::{
     Causality, Dependencies, DocsInfo, FmiState, FmuError, FmuModel, Group, LogSink, ModelInfo,
-    ScalarType, Status, Table, Unit, Value, Variability, Variable,
+    ScalarType, Status, Table, Value, Variability, Variable,
 };
 use trackvehicle_model::config::{NamedField, TrainConfig};
 use trackvehicle_model::response::RawModalState;
@@ -136,14 +139,14 @@ fn dof_unit(dof: &str, order: u32) -> &'static str {
     }
 }
 
+/// The display unit of `unit`: the first of the shared table's (TrackVehicle's choice: mm,
+/// mm/s, kN, kN/mm, t, deg, ...).
 fn display(unit: &str) -> Option<&'static str> {
-    match unit {
-        "m" => Some("mm"),
-        "m/s" => Some("mm/s"),
-        "N" => Some("kN"),
-        "rad" => Some("mrad"),
-        _ => None,
-    }
+    UNITS
+        .iter()
+        .find(|u| u.name == unit)
+        .and_then(|u| u.display.first())
+        .map(|d| d.0)
 }
 
 fn parameter(
@@ -185,13 +188,11 @@ fn rows(
             n => format!("{n} as in TrackVehicle.fmu (docs/variables.md)"),
         };
         let group = if k < 6 { BEAM } else { EVERY_PARAMETER };
-        rows.push(parameter(
-            names[k].to_string(),
-            unit,
-            what,
-            Access::Track(k),
-            group,
-        ));
+        let mut row = parameter(names[k].to_string(), unit, what, Access::Track(k), group);
+        if names[k] == "v" {
+            row.display_unit = Some("km/h");
+        }
+        rows.push(row);
     }
     for (i, f) in fields.iter().enumerate() {
         rows.push(parameter(
@@ -226,7 +227,7 @@ fn rows(
         variability: Variability::Fixed,
         ty: ScalarType::Real,
         unit: Some("m/s"),
-        display_unit: None,
+        display_unit: Some("km/h"),
         access: Access::VCritical,
         group: None,
         initial: Dependencies {
@@ -360,99 +361,6 @@ pub struct ConfiguredVehicle {
 pub struct Saved {
     state: Option<RawModalState>,
 }
-
-const UNITS: &[Unit] = &[
-    Unit {
-        name: "m",
-        base: [0, 1, 0, 0],
-        display: &[("mm", 1e3)],
-    },
-    Unit {
-        name: "m/s",
-        base: [0, 1, -1, 0],
-        display: &[("mm/s", 1e3)],
-    },
-    Unit {
-        name: "m/s2",
-        base: [0, 1, -2, 0],
-        display: &[],
-    },
-    Unit {
-        name: "m2",
-        base: [0, 2, 0, 0],
-        display: &[],
-    },
-    Unit {
-        name: "m4",
-        base: [0, 4, 0, 0],
-        display: &[],
-    },
-    Unit {
-        name: "kg",
-        base: [1, 0, 0, 0],
-        display: &[],
-    },
-    Unit {
-        name: "kg/m3",
-        base: [1, -3, 0, 0],
-        display: &[],
-    },
-    Unit {
-        name: "kg.m2",
-        base: [1, 2, 0, 0],
-        display: &[],
-    },
-    Unit {
-        name: "N",
-        base: [1, 1, -2, 0],
-        display: &[("kN", 1e-3)],
-    },
-    Unit {
-        name: "Pa",
-        base: [1, -1, -2, 0],
-        display: &[],
-    },
-    Unit {
-        name: "N/m",
-        base: [1, 0, -2, 0],
-        display: &[],
-    },
-    Unit {
-        name: "N/m2",
-        base: [1, -1, -2, 0],
-        display: &[],
-    },
-    Unit {
-        name: "N.s/m",
-        base: [1, 0, -1, 0],
-        display: &[],
-    },
-    Unit {
-        name: "N.s/m2",
-        base: [1, -1, -1, 0],
-        display: &[],
-    },
-    Unit {
-        name: "N.s2/m2",
-        base: [1, -1, 0, 0],
-        display: &[],
-    },
-    Unit {
-        name: "rad",
-        base: [0, 0, 0, 1],
-        display: &[("mrad", 1e3)],
-    },
-    Unit {
-        name: "rad/s",
-        base: [0, 0, -1, 1],
-        display: &[],
-    },
-    Unit {
-        name: "rad/s2",
-        base: [0, 0, -2, 1],
-        display: &[],
-    },
-];
 
 impl ConfiguredVehicle {
     /// An instance of the configuration `text` with every start value (what fmi2Instantiate
@@ -755,5 +663,102 @@ impl FmuModel for ConfiguredVehicle {
                 Ok(())
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    const SHIPPED: [(&str, &str); 4] = [
+        ("wagon", include_str!("../../../configs/wagon.json")),
+        ("coach", include_str!("../../../configs/coach.json")),
+        ("freight", include_str!("../../../configs/freight.json")),
+        ("train4", include_str!("../../../configs/train4.json")),
+    ];
+
+    struct Quiet;
+    impl LogSink for Quiet {
+        fn is_on(&self, _category: usize) -> bool {
+            false
+        }
+        fn log(&self, _warning: bool, _category: usize, _message: &str) {}
+    }
+
+    /// Every row of every shipped configuration's table: a unique name, a declared unit with a
+    /// display unit of that unit, and a parameter's start value equal to the configuration's
+    /// number (or the track's default, or 0 for an offset).
+    #[test]
+    fn every_row_is_named_once_with_a_declared_unit_and_its_start_value() {
+        for (name, text) in SHIPPED {
+            let mut m = ConfiguredVehicle::from_text(text).expect("valid");
+            let rows = m.table().rows();
+            let mut names: Vec<&str> = rows.iter().map(|v| v.name).collect();
+            names.sort();
+            let n = names.len();
+            names.dedup();
+            assert_eq!(names.len(), n, "{name}: a name twice");
+            for v in rows {
+                if let Some(u) = v.unit {
+                    let unit = UNITS.iter().find(|x| x.name == u).expect(u);
+                    if let Some(d) = v.display_unit {
+                        assert!(unit.display.iter().any(|(x, _)| *x == d), "{}", v.name);
+                    }
+                }
+            }
+            let c = TrainConfig::from_json(text).expect("valid");
+            for v in rows.iter().filter(|v| v.causality == Causality::Parameter) {
+                let mut x = [f64::NAN];
+                m.get_real(FmiState::Instantiated, &[v.access], &mut x)
+                    .expect("read");
+                let expected = match v.access {
+                    Access::Field(i) => c.fields()[i].field.get(&c),
+                    Access::Track(k) => Params::default().value(k).0,
+                    Access::Initial(_) => 0.0,
+                    _ => unreachable!("parameters only"),
+                };
+                assert_eq!(x[0], expected, "{name}: {}", v.name);
+            }
+        }
+    }
+
+    /// A number set as a parameter reaches the solved model (the coach on a heavier carbody
+    /// bounces slower and loads its wheels more), an invalid one is refused naming the
+    /// parameter and its path, and a refusal leaves the instance as it was.
+    #[test]
+    fn parameters_reach_the_model_and_invalid_ones_are_named() {
+        let text = SHIPPED[1].1;
+        let mut m = ConfiguredVehicle::from_text(text).expect("valid");
+        let row = |m: &ConfiguredVehicle, name: &str| {
+            m.table()
+                .rows()
+                .iter()
+                .find(|v| v.name == name)
+                .expect(name)
+                .access
+        };
+        let force = |m: &mut ConfiguredVehicle| {
+            let mut x = [0.0];
+            let a = row(m, "contact1.F");
+            m.get_real(FmiState::Instantiated, &[a], &mut x)
+                .expect("read");
+            x[0]
+        };
+        let light = force(&mut m);
+        let mass = row(&m, "coach.carbody.mass");
+        m.set(&mass, Value::Real(40000.0));
+        let heavy = force(&mut m);
+        // A quarter of the 8 t more on each of the four wheels, statically determinate.
+        assert!((heavy - light - 8000.0 * 9.81 / 4.0).abs() < 1e-6 * heavy);
+        m.set(&mass, Value::Real(-1.0));
+        let e = m.exit_initialization(&Quiet).expect_err("refused");
+        let text = e.to_string();
+        assert!(
+            text.contains("coach.carbody.mass") && text.contains("vehicles[0].bodies[0].mass"),
+            "{text}"
+        );
+        m.set(&mass, Value::Real(40000.0));
+        assert_eq!(m.exit_initialization(&Quiet).expect("solved"), Status::Ok);
+        assert_eq!(force(&mut m), heavy);
     }
 }

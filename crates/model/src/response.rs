@@ -467,30 +467,45 @@ pub struct RawModalState {
     pub q: Vec<[f64; 4]>,
 }
 
+impl RawModalState {
+    /// The time and the `n` amplitudes in double-double; `None` if there are not `n`, a value is
+    /// not finite or the time is negative.
+    pub(crate) fn parts(&self, n: usize) -> Option<(Dd, Vec<DdComplex>)> {
+        let finite = self
+            .time
+            .iter()
+            .chain(self.q.iter().flatten())
+            .all(|x| x.is_finite());
+        if self.q.len() != n || !finite || self.time[0] < 0.0 {
+            return None;
+        }
+        let time = Dd {
+            hi: self.time[0],
+            lo: self.time[1],
+        };
+        let q = self
+            .q
+            .iter()
+            .map(|q| DdComplex {
+                re: Dd { hi: q[0], lo: q[1] },
+                im: Dd { hi: q[2], lo: q[3] },
+            })
+            .collect();
+        Some((time, q))
+    }
+}
+
 impl FreeResponse {
     /// A modal state of this response with the exact content `raw` (from
     /// [`ModalState::to_raw`] of a state of a response to the same parameters). `None` if
     /// the number of modes differs or a value is not finite.
     pub fn restore(&self, raw: &RawModalState) -> Option<ModalState> {
-        let finite = raw
-            .time
-            .iter()
-            .chain(raw.q.iter().flatten())
-            .all(|x| x.is_finite());
-        if raw.q.len() != self.reps.len() || !finite || raw.time[0] < 0.0 {
-            return None;
-        }
+        let (time, q) = raw.parts(self.reps.len())?;
         let mut s = self.state_at(0.0);
-        s.time = Dd {
-            hi: raw.time[0],
-            lo: raw.time[1],
-        };
-        for (r, q) in raw.q.iter().enumerate() {
-            s.q[r] = DdComplex {
-                re: Dd { hi: q[0], lo: q[1] },
-                im: Dd { hi: q[2], lo: q[3] },
-            };
-            s.q64[r] = s.q[r].to_c64();
+        s.time = time;
+        for (r, q) in q.into_iter().enumerate() {
+            s.q[r] = q;
+            s.q64[r] = q.to_c64();
         }
         Some(s)
     }

@@ -326,26 +326,11 @@ impl TrainResponse {
     /// state of a response to the same configuration and parameters); `None` if the number of
     /// modes differs, a value is not finite or the time is negative.
     pub fn restore(&self, raw: &RawModalState) -> Option<TrainState> {
-        let finite = raw
-            .time
-            .iter()
-            .chain(raw.q.iter().flatten())
-            .all(|x| x.is_finite());
-        if raw.q.len() != self.reps.len() || !finite || raw.time[0] < 0.0 {
-            return None;
-        }
+        let (time, q) = raw.parts(self.reps.len())?;
         let mut s = self.state_at(0.0);
-        s.time = Dd {
-            hi: raw.time[0],
-            lo: raw.time[1],
-        };
-        for (r, q) in raw.q.iter().enumerate() {
-            s.q[r] = DdComplex {
-                re: Dd { hi: q[0], lo: q[1] },
-                im: Dd { hi: q[2], lo: q[3] },
-            };
-            s.q64[r] = s.q[r].to_c64();
-        }
+        s.time = time;
+        s.q64 = q.iter().map(|q| q.to_c64()).collect();
+        s.q = q;
         Some(s)
     }
 
