@@ -185,4 +185,52 @@ mod tests {
         }
         std::fs::remove_dir_all(&dir).unwrap();
     }
+
+    /// An exported configuration's FMU holds its generated description (named after the
+    /// configuration's parts), the configuration verbatim in resources/, the binary under
+    /// TrackVehicleTrain's name and the documentation, reproducibly.
+    #[test]
+    fn an_exported_configuration_holds_its_description_resources_and_binary() {
+        let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+        let dir = std::env::temp_dir().join(format!("tv-export-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        let binary = dir.join("lib.so");
+        std::fs::write(&binary, b"one binary for every configuration").unwrap();
+        let text = std::fs::read_to_string(root.join("configs/coach.json")).unwrap();
+        let model = ConfiguredVehicle::from_text(&text).unwrap();
+        let (a, b) = (dir.join("a.fmu"), dir.join("b.fmu"));
+        write_configured(&model, &text, &binary, &a).unwrap();
+        write_configured(&model, &text, &binary, &b).unwrap();
+        assert_eq!(std::fs::read(&a).unwrap(), std::fs::read(&b).unwrap());
+        let mut zip = zip::ZipArchive::new(File::open(&a).unwrap()).unwrap();
+        let mut names: Vec<String> = zip.file_names().map(|n| n.unwrap().into_owned()).collect();
+        names.sort();
+        assert_eq!(
+            names,
+            [
+                "binaries/linux64/TrackVehicleTrain.so",
+                "documentation/index.html",
+                "modelDescription.xml",
+                "resources/configuration.json"
+            ]
+        );
+        let read = |zip: &mut zip::ZipArchive<File>, name: &str| {
+            let mut s = String::new();
+            zip.by_name(name).unwrap().read_to_string(&mut s).unwrap();
+            s
+        };
+        assert_eq!(read(&mut zip, "resources/configuration.json"), text);
+        let xml = read(&mut zip, "modelDescription.xml");
+        for needle in [
+            "modelName=\"coach\"",
+            "modelIdentifier=\"TrackVehicleTrain\"",
+            "name=\"coach.bogie1.z\"",
+            "name=\"coach.wheelset3.Z\"",
+            "name=\"contact4.F\"",
+            "name=\"coach.secondary1.stiffness\"",
+        ] {
+            assert!(xml.contains(needle), "{needle}");
+        }
+        std::fs::remove_dir_all(&dir).unwrap();
+    }
 }
