@@ -354,6 +354,8 @@ pub struct ConfiguredVehicle {
     /// masters read the outputs of one step in several calls).
     outputs: Vec<f64>,
     fresh: bool,
+    /// contactN.lost at the last communication point (a new loss is logged once).
+    lost: Vec<bool>,
 }
 
 /// What an FMU state holds besides parameters: the modal state once initialised.
@@ -383,6 +385,7 @@ impl ConfiguredVehicle {
             state: None,
             outputs: vec![0.0; def.channels.len()],
             fresh: false,
+            lost: vec![false; def.train.wheels.len()],
         }
     }
 
@@ -447,6 +450,41 @@ impl ConfiguredVehicle {
             self.fresh = self.state.is_some();
         }
         Ok(&self.outputs)
+    }
+}
+
+impl ConfiguredVehicle {
+    /// Updates contactN.lost; logs each new loss of contact once (fmi2Warning), as
+    /// TrackVehicle.fmu does.
+    fn watch_contacts(&mut self, log: &dyn LogSink) -> Result<Status, FmuError> {
+        let time = self.elapsed();
+        let def = self.def;
+        let forces: Vec<f64> = {
+            let out = self.current_outputs()?;
+            def.contact_force.iter().map(|&c| out[c]).collect()
+        };
+        let mut status = Status::Ok;
+        for (j, f) in forces.iter().enumerate() {
+            let lost = *f < 0.0;
+            if lost && !self.lost[j] {
+                log.log(
+                    true,
+                    trackvehicle_fmi2::fmu::LOG_WARNING,
+                    &format!(
+                        "contact {} ({}) lost at t = {time:.6} s since release: contact force \
+                         {f:.1} N < 0 (the wheel unloads completely; the linear contact pulls, \
+                         which a real wheel cannot: results are not valid until contact{}.lost \
+                         is false again)",
+                        j + 1,
+                        self.def.train.wheels[j],
+                        j + 1
+                    ),
+                );
+                status = Status::Warning;
+            }
+            self.lost[j] = lost;
+        }
+        Ok(status)
     }
 }
 
@@ -525,37 +563,39 @@ impl FmuModel for ConfiguredVehicle {
     fn exit_initialization(&mut self, log: &dyn LogSink) -> Result<Status, FmuError> {
         let solved = self.solve()?;
         let state = solved.response.state_at(0.0);
-        let lost: Vec<String> = solved
-            .response
-            .statics
-            .contact_force
+        let spectrum = &solved.response.spectrum;
+        let growing: Vec<String> = spectrum
+            .modes
             .iter()
-            .enumerate()
-            .filter(|(_, f)| **f < 0.0)
-            .map(|(j, f)| format!("contact{} ({f:e} N)", j + 1))
+            .filter(|m| m.w.re > 0.0)
+            .map(|m| format!("{:.6}", m.w))
             .collect();
+        let critical = spectrum.critical_velocity;
         self.state = Some(state);
         self.fresh = false;
-        if lost.is_empty() {
-            Ok(Status::Ok)
-        } else {
+        self.lost.iter_mut().for_each(|l| *l = false);
+        let mut status = self.watch_contacts(log)?;
+        if !growing.is_empty() {
             log.log(
                 true,
                 trackvehicle_fmi2::fmu::LOG_WARNING,
                 &format!(
-                    "the static contact force is negative at {}: the wheels would lift off",
-                    lost.join(", ")
+                    "unstable configuration: complex frequencies with positive real part \
+                     (growing modes) at w = {} 1/s; v = {} m/s, v_critical = {critical:.3} m/s",
+                    growing.join(", "),
+                    self.setup.params.v,
                 ),
             );
-            Ok(Status::Warning)
+            status = Status::Warning;
         }
+        Ok(status)
     }
 
     fn elapsed(&self) -> f64 {
         self.state.as_ref().map_or(0.0, |s| s.time())
     }
 
-    fn do_step(&mut self, h: f64, _log: &dyn LogSink) -> Result<Status, FmuError> {
+    fn do_step(&mut self, h: f64, log: &dyn LogSink) -> Result<Status, FmuError> {
         let state = self
             .state
             .as_mut()
@@ -565,7 +605,7 @@ impl FmuModel for ConfiguredVehicle {
             e => model_error(e),
         })?;
         self.fresh = false;
-        Ok(Status::Ok)
+        self.watch_contacts(log)
     }
 
     fn get_real(
@@ -660,6 +700,12 @@ impl FmuModel for ConfiguredVehicle {
                     FmuError::Model("the FMU state does not fit this configuration's modes".into())
                 })?;
                 self.state = Some(restored);
+                // contactN.lost as the restored state has it (a loss already there is not
+                // reported again).
+                let def = self.def;
+                let out = self.current_outputs()?;
+                let lost = def.contact_force.iter().map(|&c| out[c] < 0.0).collect();
+                self.lost = lost;
                 Ok(())
             }
         }
@@ -683,6 +729,60 @@ mod tests {
             false
         }
         fn log(&self, _warning: bool, _category: usize, _message: &str) {}
+    }
+
+    /// Records the warnings.
+    #[derive(Default)]
+    struct Recorder(std::cell::RefCell<Vec<String>>);
+    impl LogSink for Recorder {
+        fn is_on(&self, _category: usize) -> bool {
+            true
+        }
+        fn log(&self, warning: bool, _category: usize, message: &str) {
+            if warning {
+                self.0.borrow_mut().push(message.to_string());
+            }
+        }
+    }
+
+    /// A wheelset lifted 5 mm above its static place pulls on the rail: the contact is lost,
+    /// said once with fmi2Warning and contactN.lost, and regained later without a warning.
+    #[test]
+    fn a_lost_contact_is_reported_once() {
+        let mut m = ConfiguredVehicle::from_text(SHIPPED[1].1).expect("valid");
+        let at = |m: &ConfiguredVehicle, name: &str| {
+            m.table()
+                .rows()
+                .iter()
+                .find(|v| v.name == name)
+                .expect(name)
+                .access
+        };
+        let lift = at(&m, "initial.coach.wheelset1.Z");
+        m.set(&lift, Value::Real(-5e-3));
+        let log = Recorder::default();
+        assert_eq!(
+            m.exit_initialization(&log).expect("solved"),
+            Status::Warning
+        );
+        assert_eq!(log.0.borrow().len(), 1, "{:?}", log.0.borrow());
+        assert!(log.0.borrow()[0].contains("contact 1 (coach.wheelset1) lost"));
+        let lost = at(&m, "contact1.lost");
+        let mut flag = [false];
+        m.get_boolean(FmiState::StepComplete, &[lost], &mut flag)
+            .expect("read");
+        assert!(flag[0]);
+        let mut statuses = Vec::new();
+        for _ in 0..2000 {
+            statuses.push(m.do_step(1e-4, &log).expect("a step"));
+        }
+        m.get_boolean(FmiState::StepComplete, &[lost], &mut flag)
+            .expect("read");
+        assert!(!flag[0], "the wheel is back on the rail after 0.2 s");
+        // Every later warning (a new loss while the wheel bounces) comes with its step's
+        // fmi2Warning, and only then.
+        let warned = statuses.iter().filter(|s| **s == Status::Warning).count();
+        assert_eq!(warned, log.0.borrow().len() - 1);
     }
 
     /// Every row of every shipped configuration's table: a unique name, a declared unit with a
