@@ -531,3 +531,28 @@ fn the_four_coach_train_has_every_zero_of_its_region() {
         assert_eq!(near, 4, "{}", m.w);
     }
 }
+
+/// A mechanism passes the configuration's rules (each body held at two points) but moves
+/// without deforming anything: the coach's bogie1 moved onto its primaries' common point
+/// turns about it and takes the carbody's front along. Refused by the static part (and so by
+/// every solve), saying which motion; the shipped configurations are all held.
+#[test]
+fn a_mechanism_is_refused_with_the_motion_it_allows() {
+    let mut c = config("coach");
+    let v = &mut c.vehicles[0];
+    v.bodies.iter_mut().find(|b| b.name == "bogie1").unwrap().x = 10.78;
+    for s in v.suspensions.iter_mut() {
+        if s.name == "primary1" || s.name == "primary2" {
+            s.x = 10.78;
+        }
+    }
+    c.validate().expect("the rules hold");
+    let e = Train::new(&c)
+        .statics(&Params::default())
+        .expect_err("a mechanism");
+    let text = e.to_string();
+    assert!(text.contains("mechanism"), "{text}");
+    for name in ["wagon", "coach", "freight", "train4"] {
+        Train::new(&config(name)).check_held().expect(name);
+    }
+}

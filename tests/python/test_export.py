@@ -14,7 +14,7 @@ import numpy as np
 import pytest
 from fmpy import extract, read_model_description, simulate_fmu
 
-from conftest import (EXPORTED, FMU, OK, ERROR, REPO, Slave, assert_matches, build_fmu,
+from conftest import (EXPORTED, FMU, OK, ERROR, WARNING, REPO, Slave, assert_matches, build_fmu,
                       read_csv, run_isolated)
 
 FMU_CLI = REPO / "target" / "fmu" / "trackvehicle"
@@ -241,3 +241,43 @@ def test_exported_fmus_run_in_libcosim_as_in_fmpy(exported, name, observed, star
         got[n] = np.array(values + [result["last"][n]])
     assert_matches(got, {n: reference[n] for n in observed}, observed, rtol=RTOL,
                    what=f"{name} libcosim vs fmpy: ")
+
+
+def test_states_of_two_copies_of_the_binary_do_not_collide(exported):
+    """coach.fmu and freight.fmu, each unzipped apart, load two copies of the one binary into
+    one process; a state taken by one is refused by the other (a red team found the two
+    copies numbering their states alike: the coach then restored its own state)."""
+    _, dc, mdc = exported("coach")
+    _, df, mdf = exported("freight")
+    coach, freight = Slave(dc, mdc), Slave(df, mdf)
+    early = coach.fmu.getFMUstate()
+    coach.init({"initial.coach.carbody.z": 0.01})
+    coach.run([1e-3] * 10, ["contact1.F"])
+    theirs = freight.fmu.getFMUstate()
+    assert theirs.value != early.value
+    assert coach.call("fmi2SetFMUstate", theirs) == ERROR
+    assert coach.get1("coach.carbody.z") != 0.0
+    coach.free()
+    freight.free()
+
+
+def test_exported_fmus_warn_as_trackvehicle_does(exported):
+    """A growing mode above the critical velocity initialises with fmi2Warning, and a wheel
+    that leaves the rail is reported once with fmi2Warning (TrackVehicle.fmu's behaviour)."""
+    _, d, md = exported("coach")
+    s = Slave(d, md)
+    assert s.init({"v": 1000.0, "initial.coach.carbody.z": 0.001}) == WARNING
+    assert any("unstable configuration" in m for m in s.messages(WARNING)), s.messages()
+    s.free()
+    s = Slave(d, md)
+    statuses = [s.init({"initial.coach.wheelset1.Z_dot": -2.0})]
+    lost = [s.fmu.getBoolean([s.vr["contact1.lost"]])[0]]
+    for _ in range(100):
+        statuses.append(s.step(1e-4))
+        lost.append(s.fmu.getBoolean([s.vr["contact1.lost"]])[0])
+    losses = [k for k in range(len(lost)) if lost[k] and (k == 0 or not lost[k - 1])]
+    assert losses, "the wheel leaves the rail"
+    # Each new loss, and only that, comes with fmi2Warning and one message.
+    assert [k for k, st in enumerate(statuses) if st == WARNING] == losses
+    assert sum("contact 1 (coach.wheelset1) lost" in m for m in s.messages(WARNING)) == len(losses)
+    s.free()

@@ -39,6 +39,12 @@ use trackvehicle_model::response::RawModalState;
 use trackvehicle_model::train::{Train, TrainChannel, TrainResponse, TrainState};
 use trackvehicle_model::{ModelError, Params};
 
+/// The largest initial offset of a displacement [m] or a pitch [rad] from static equilibrium,
+/// and of a velocity [m/s] or pitch rate [rad/s]: the linear model's small motions, with room
+/// (a metre, a radian), far from where its outputs would leave the floating-point range.
+const OFFSET_LIMIT: f64 = 1.0;
+const RATE_LIMIT: f64 = 100.0;
+
 /// The file in the FMU's resources that holds its configuration.
 pub const CONFIGURATION_FILE: &str = "configuration.json";
 
@@ -348,6 +354,8 @@ pub struct ConfiguredVehicle {
     def: &'static Definition,
     setup: Setup,
     solved: Option<Solved>,
+    /// The last setup that failed to solve, and why.
+    failed: Option<(Setup, FmuError)>,
     /// The state once initialised (None before fmi2ExitInitializationMode).
     state: Option<TrainState>,
     /// Every channel at the state's time, and whether it is current (after initialisation:
@@ -382,6 +390,7 @@ impl ConfiguredVehicle {
                 offsets: vec![0.0; 2 * def.train.dofs.len()],
             },
             solved: None,
+            failed: None,
             state: None,
             outputs: vec![0.0; def.channels.len()],
             fresh: false,
@@ -406,36 +415,91 @@ impl ConfiguredVehicle {
     fn solve(&mut self) -> Result<&Solved, FmuError> {
         if self.solved.as_ref().map(|s| &s.setup) != Some(&self.setup) {
             self.solved = None;
-            let s = &self.setup;
-            s.config.validate().map_err(|e| {
-                let name = self
-                    .def
-                    .fields
-                    .iter()
-                    .find(|f| e.path == f.path || e.path.starts_with(&format!("{}.", f.path)))
-                    .map(|f| format!("parameter {} ({}): ", f.name, e.path))
-                    .unwrap_or_else(|| format!("{}: ", e.path));
-                FmuError::Model(format!("invalid {name}{}", e.message))
-            })?;
-            s.params.validate().map_err(model_error)?;
-            let train = Train::new(&s.config);
-            if train.wheels != self.def.train.wheels {
-                return Err(FmuError::Model(format!(
-                    "the positions reorder the wheels ({} from the front, the FMU's outputs \
-                     name {}): the order of the wheels is the FMU's structure; export another \
-                     configuration to change it",
-                    train.wheels.join(", "),
-                    self.def.train.wheels.join(", ")
-                )));
+            // A setup that failed is not solved again (a master reading outputs after a failed
+            // initialisation would pay the failure once a read).
+            if let Some((setup, e)) = &self.failed {
+                if *setup == self.setup {
+                    return Err(e.clone());
+                }
             }
-            let response =
-                TrainResponse::new(&train, &s.params, &s.offsets).map_err(model_error)?;
-            self.solved = Some(Solved {
-                setup: self.setup.clone(),
-                response,
-            });
+            match self.solve_setup() {
+                Ok(response) => {
+                    self.solved = Some(Solved {
+                        setup: self.setup.clone(),
+                        response,
+                    });
+                }
+                Err(e) => {
+                    self.failed = Some((self.setup.clone(), e.clone()));
+                    return Err(e);
+                }
+            }
         }
         Ok(self.solved.as_ref().expect("solved above"))
+    }
+
+    /// Checks the setup (the configuration's rules with the parameter's name, the track
+    /// parameters' documented ranges, the offsets' ranges, the wheels' order) and solves it.
+    fn solve_setup(&self) -> Result<TrainResponse, FmuError> {
+        let s = &self.setup;
+        s.config.validate().map_err(|e| {
+            let field = self
+                .def
+                .fields
+                .iter()
+                .find(|f| e.path == f.path || e.path.starts_with(&format!("{}.", f.path)));
+            // An error about a whole wheelset (two wheels too close) is about its position.
+            let position = self
+                .def
+                .fields
+                .iter()
+                .find(|f| f.path == format!("{}.x", e.path));
+            let name = match field.or(position) {
+                Some(f) => format!("parameter {} ({}): ", f.name, e.path),
+                None => format!("{}: ", e.path),
+            };
+            FmuError::Model(format!("invalid {name}{}", e.message))
+        })?;
+        s.params.validate_ranges().map_err(model_error)?;
+        let n = self.def.train.dofs.len();
+        for (i, x) in s.offsets.iter().enumerate() {
+            let (dof, velocity) = (&self.def.train.dofs[i % n], i >= n);
+            let pitch = dof.ends_with(".psi");
+            let (limit, unit) = match (pitch, velocity) {
+                (false, false) => (OFFSET_LIMIT, "m"),
+                (true, false) => (OFFSET_LIMIT, "rad"),
+                (false, true) => (RATE_LIMIT, "m/s"),
+                (true, true) => (RATE_LIMIT, "rad/s"),
+            };
+            if x.abs() > limit {
+                let suffix = if velocity { "_dot" } else { "" };
+                return Err(FmuError::Model(format!(
+                    "invalid parameter initial.{dof}{suffix} = {x:e}: allowed is -{limit} to \
+                     {limit} {unit} (an offset from static equilibrium of a linear model)"
+                )));
+            }
+        }
+        let train = Train::new(&s.config);
+        if train.wheels != self.def.train.wheels {
+            return Err(FmuError::Model(format!(
+                "the positions reorder the wheels ({} from the front, the FMU's outputs \
+                 name {}): the order of the wheels is the FMU's structure; export another \
+                 configuration to change it",
+                train.wheels.join(", "),
+                self.def.train.wheels.join(", ")
+            )));
+        }
+        let response = TrainResponse::new(&train, &s.params, &s.offsets).map_err(model_error)?;
+        let mut out = vec![0.0; self.def.channels.len()];
+        response.outputs_into(&response.state_at(0.0), &mut out);
+        if let Some(c) = out.iter().position(|x| !x.is_finite()) {
+            return Err(FmuError::Model(format!(
+                "{} is not finite at the start: the parameters lie outside what floating-point \
+                 numbers represent for this configuration",
+                self.def.channels[c].1
+            )));
+        }
+        Ok(response)
     }
 
     /// Every channel at the current time (at t = 0 before initialisation ends).
@@ -696,9 +760,20 @@ impl FmuModel for ConfiguredVehicle {
                 Ok(())
             }
             Some(raw) => {
-                let restored = self.solve()?.response.restore(raw).ok_or_else(|| {
+                let def = self.def;
+                let response = &self.solve()?.response;
+                let restored = response.restore(raw).ok_or_else(|| {
                     FmuError::Model("the FMU state does not fit this configuration's modes".into())
                 })?;
+                // No instance reaches a state whose outputs are not finite (a forged one).
+                let mut out = vec![0.0; def.channels.len()];
+                response.outputs_into(&restored, &mut out);
+                if out.iter().any(|x| !x.is_finite()) {
+                    return Err(FmuError::Model(
+                        "the FMU state's outputs are not finite: no instance has such a state"
+                            .into(),
+                    ));
+                }
                 self.state = Some(restored);
                 // contactN.lost as the restored state has it (a loss already there is not
                 // reported again).
@@ -860,5 +935,77 @@ mod tests {
         m.set(&mass, Value::Real(40000.0));
         assert_eq!(m.exit_initialization(&Quiet).expect("solved"), Status::Ok);
         assert_eq!(force(&mut m), heavy);
+    }
+}
+
+#[cfg(test)]
+mod refusals {
+    use super::*;
+
+    struct Quiet;
+    impl LogSink for Quiet {
+        fn is_on(&self, _category: usize) -> bool {
+            false
+        }
+        fn log(&self, _warning: bool, _category: usize, _message: &str) {}
+    }
+
+    fn coach() -> ConfiguredVehicle {
+        ConfiguredVehicle::from_text(include_str!("../../../configs/coach.json")).expect("valid")
+    }
+
+    fn set(m: &mut ConfiguredVehicle, name: &str, x: f64) {
+        let a = m
+            .table()
+            .rows()
+            .iter()
+            .find(|v| v.name == name)
+            .expect(name)
+            .access;
+        m.set(&a, Value::Real(x));
+    }
+
+    /// The track, v and g are held to their documented ranges (a red team's g = 1e308 gave
+    /// NaN outputs with fmi2OK, track.I = 1e-12 a 30 s failure), offsets to a metre, a radian
+    /// and 100 m/s or rad/s; each refusal names the parameter, and the same failing setup is
+    /// not solved again.
+    #[test]
+    fn out_of_range_values_are_refused_by_name() {
+        for (name, x, needle) in [
+            ("g", 1e308, "g"),
+            ("track.I", 1e-12, "track.I"),
+            ("v", 1001.0, "v"),
+            ("initial.coach.carbody.z", 1e305, "initial.coach.carbody.z"),
+            (
+                "initial.coach.bogie1.psi_dot",
+                -101.0,
+                "initial.coach.bogie1.psi_dot",
+            ),
+        ] {
+            let mut m = coach();
+            set(&mut m, name, x);
+            let e = m.exit_initialization(&Quiet).expect_err(name).to_string();
+            assert!(e.contains(needle), "{name}: {e}");
+            assert!(m.failed.is_some());
+            assert_eq!(
+                m.exit_initialization(&Quiet).expect_err(name).to_string(),
+                e
+            );
+        }
+    }
+
+    /// A forged FMU state (a valid envelope around an amplitude of 1e308) is refused, and the
+    /// instance keeps its state.
+    #[test]
+    fn a_state_with_outputs_beyond_the_double_range_is_refused() {
+        let mut m = coach();
+        set(&mut m, "initial.coach.carbody.z", 0.01);
+        m.exit_initialization(&Quiet).expect("solved");
+        m.do_step(0.01, &Quiet).expect("a step");
+        let good = m.save(FmiState::StepComplete);
+        let mut forged = good.clone();
+        forged.state.as_mut().expect("initialised").q[0][0] = 1e308;
+        assert!(m.restore(FmiState::StepComplete, &forged).is_err());
+        assert_eq!(m.save(FmiState::StepComplete), good);
     }
 }

@@ -46,12 +46,16 @@ pub enum ModelError {
     )]
     TooFewVehicleModes { found: usize, detail: String },
     /// The spectrum of a general configuration (train.rs) was not found.
-    #[error(
-        "the complex frequencies of this configuration were not found: {reason}. Trains of more \
-         than two vehicles (clusters of near-equal roots beside the continuous spectrum) are not \
-         solved yet (docs/vehicles.md)"
-    )]
+    #[error("the complex frequencies of this configuration were not found: {reason}")]
     TrainSpectrum { reason: String },
+    /// A configuration that can move without deforming any spring.
+    #[error(
+        "the configuration is a mechanism: it can move without deforming any spring or contact \
+         ({detail}); hold each body at points that keep it from turning about one of them (move \
+         a suspension element, or give the body a pitch inertia only where it is held at two \
+         distinct points)"
+    )]
+    Mechanism { detail: String },
     /// The free response of a general configuration cannot be formed.
     #[error("the free response of this configuration cannot be formed: {reason}")]
     TrainResponse { reason: String },

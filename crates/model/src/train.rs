@@ -777,9 +777,47 @@ impl Train {
         Ok(lo / hi)
     }
 
+    /// Refuses a mechanism: the stiffness on a rigid track (suspensions, couplers and contacts),
+    /// mass-normalised, must have no eigenvalue below 1e-12 of its largest (a bogie vehicle's
+    /// spread is about 1e-5: the carbody's bounce against the wheelsets' on their contacts),
+    /// else some motion deforms nothing.
+    pub fn check_held(&self) -> Result<(), ModelError> {
+        let (_, _, k) = self.on_rigid_rail();
+        let n = self.dofs.len();
+        let scaled = DMatrix::from_fn(n, n, |i, j| {
+            k[(i, j)] / (self.inertia[i] * self.inertia[j]).sqrt()
+        });
+        let eig = scaled.symmetric_eigen();
+        let largest = eig.eigenvalues.iter().map(|x| x.abs()).fold(0.0, f64::max);
+        let (k_min, &smallest) = eig
+            .eigenvalues
+            .iter()
+            .enumerate()
+            .min_by(|a, b| a.1.total_cmp(b.1))
+            .expect("at least one degree of freedom");
+        if smallest > 1e-12 * largest {
+            return Ok(());
+        }
+        let v = eig.eigenvectors.column(k_min);
+        let (d, _) = v
+            .iter()
+            .enumerate()
+            .max_by(|a, b| a.1.abs().total_cmp(&b.1.abs()))
+            .expect("a vector");
+        Err(ModelError::Mechanism {
+            detail: format!(
+                "its stiffness on a rigid track has an eigenvalue {:.1e} of its largest, the \
+                 motion mostly {}",
+                smallest / largest,
+                self.dofs[d]
+            ),
+        })
+    }
+
     /// The static state on the beam of `p` (its track, v and g; its vehicle parameters are not
     /// used).
     pub fn statics(&self, p: &Params) -> Result<TrainStatics, ModelError> {
+        self.check_held()?;
         let beam = MovingBeam::new(p).factor(num_complex::Complex64::new(0.0, 0.0))?;
         let (n, m) = (self.dofs.len(), self.wheels.len());
         // Unknowns [q; F / s_H,ref] with s_H,ref the first wheel's stiffness (a balanced matrix:

@@ -69,8 +69,9 @@ fn instance_contains(p: usize) -> bool {
         .any(|slot| slot.load(Ordering::Acquire) == p)
 }
 
-/// The live FMU states: the registry owns them. An fmi2FMUstate is a handle into it (a number,
-/// never an address: nothing a master passes is dereferenced as a state), and each state
+/// The live FMU states: the registry owns them. An fmi2FMUstate is a handle into it (a number
+/// made from an allocation's address, never dereferenced: nothing a master passes is read as a
+/// state), and each state
 /// records the instance that wrote it, which frees it with itself (FMI 2.0.2, 2.1.5:
 /// fmi2FreeInstance "frees all the allocated memory and other resources that have been
 /// allocated by the functions of the FMU interface"). Reading a state clones it under the lock
@@ -81,12 +82,12 @@ struct StateEntry {
     owner: usize,
     /// A `Snapshot<M>` of the library's one model.
     snapshot: Box<dyn Any + Send>,
+    /// The allocation the state's handle is made from (see [`register_state`]), kept for as
+    /// long as the state lives.
+    _key: Box<u64>,
 }
 
 static STATES: Mutex<BTreeMap<usize, StateEntry>> = Mutex::new(BTreeMap::new());
-/// The next state handle (odd, so that no aligned address a master might pass by mistake is
-/// one).
-static NEXT_STATE: AtomicUsize = AtomicUsize::new(0x5741_7E01);
 
 fn states() -> std::sync::MutexGuard<'static, BTreeMap<usize, StateEntry>> {
     STATES.lock().unwrap_or_else(|e| e.into_inner())
@@ -246,12 +247,19 @@ pub unsafe fn c_str<'a>(p: *const std::ffi::c_char) -> Option<&'a CStr> {
     }
 }
 
-/// Registers a snapshot written by `owner` as a new FMU state; its handle.
+/// Registers a snapshot written by `owner` as a new FMU state; its handle. The handle is the
+/// address (8-aligned) plus one of a word allocated for it and freed with it: unique in the whole process
+/// while the state lives, also between two loaded copies of one binary (two FMUs exported from
+/// one configuration's library, each unzipped apart, number nothing from a common constant),
+/// and odd, so that no aligned address a master might pass by mistake is one. It is never
+/// dereferenced.
 pub fn register_state<M: FmuModel>(owner: fmi2Component, snapshot: Snapshot<M>) -> fmi2FMUstate {
-    let handle = NEXT_STATE.fetch_add(2, Ordering::Relaxed);
+    let key = Box::new(0u64);
+    let handle = (&*key as *const u64 as usize) | 1;
     let entry = StateEntry {
         owner: owner as usize,
         snapshot: Box::new(snapshot),
+        _key: key,
     };
     states().insert(handle, entry);
     handle as fmi2FMUstate
@@ -266,10 +274,8 @@ pub fn overwrite_state<M: FmuModel>(
 ) -> Result<(), Failure> {
     let mut registry = states();
     let entry = registry.get_mut(&(s as usize)).ok_or_else(unknown_state)?;
-    *entry = StateEntry {
-        owner: owner as usize,
-        snapshot: Box::new(snapshot),
-    };
+    entry.owner = owner as usize;
+    entry.snapshot = Box::new(snapshot);
     Ok(())
 }
 

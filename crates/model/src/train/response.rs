@@ -236,8 +236,8 @@ impl TrainResponse {
                 reps.push((m.w, 2.0, m.shape.clone()));
             }
         }
-        let modes: f64 = reps.iter().map(|r| r.1).sum();
-        if modes != (2 * n) as f64 {
+        let modes: usize = reps.iter().map(|r| r.1 as usize).sum();
+        if modes != 2 * n {
             return Err(ModelError::TrainResponse {
                 reason: format!(
                     "{modes} vehicle modes were found, the {n} degrees of freedom need {}",
