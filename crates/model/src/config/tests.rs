@@ -41,7 +41,8 @@ fn the_other_shipped_vehicles_are_refused_by_the_wagon_model_saying_why() {
         let c = TrainConfig::from_json(text).expect("valid");
         let e = c.wagon_params(&Params::default()).unwrap_err();
         assert!(
-            e.message.contains("only the paper's two-axle wagon") && e.message.contains("issue 10"),
+            e.message.contains("only for the paper's two-axle wagon")
+                && e.message.contains("forced response"),
             "{name}: {e}"
         );
     }
