@@ -27,7 +27,8 @@ fmi2GetStringStatus""".split()
 def test_the_binary_exports_exactly_the_fmi2_functions(fmu, tmp_path):
     build_fmu()
     with zipfile.ZipFile(fmu) as z:
-        name = f"binaries/linux64/{fmu.stem}.so"
+        # The FMU's one binary (TrackVehicleTrain.so in every exported configuration).
+        [name] = [n for n in z.namelist() if n.startswith("binaries/linux64/")]
         z.extract(name, tmp_path)
     nm = subprocess.run(["nm", "-D", "--defined-only", str(tmp_path / name)],
                         capture_output=True, text=True, check=True)
