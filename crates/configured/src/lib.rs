@@ -74,6 +74,8 @@ pub struct Definition {
     /// The train assembled from the shipped values (names of dofs, wheels, channels).
     pub train: Train,
     pub channels: Vec<(TrainChannel, String)>,
+    /// The setups solved last by any instance of this definition (most recent first).
+    solved: Mutex<Vec<(Setup, std::sync::Arc<TrainResponse>)>>,
     /// The channel of each wheel's contact force.
     contact_force: Vec<usize>,
     table: Table<Access>,
@@ -122,6 +124,7 @@ impl Definition {
             })
             .collect();
         Definition {
+            solved: Mutex::new(Vec::new()),
             contact_force,
             config,
             fields,
@@ -343,11 +346,16 @@ struct Setup {
     offsets: Vec<f64>,
 }
 
-/// A setup solved: its train and free response.
+/// A setup solved: its train and free response (shared with the definition's cache).
 struct Solved {
     setup: Setup,
-    response: TrainResponse,
+    response: std::sync::Arc<TrainResponse>,
 }
+
+/// How many solved setups a definition keeps for its instances: a master that instantiates one
+/// FMU many times with the same parameters (or resets it) solves the train once, not at every
+/// fmi2ExitInitializationMode (four coaches take seconds).
+const SOLVED_KEPT: usize = 4;
 
 /// The model of one instance.
 pub struct ConfiguredVehicle {
@@ -422,8 +430,24 @@ impl ConfiguredVehicle {
                     return Err(e.clone());
                 }
             }
-            match self.solve_setup() {
+            let kept = {
+                let cache = self.def.solved.lock().unwrap_or_else(|e| e.into_inner());
+                cache
+                    .iter()
+                    .find(|(setup, _)| *setup == self.setup)
+                    .map(|(_, r)| r.clone())
+            };
+            let solved = match kept {
+                Some(response) => Ok(response),
+                None => self.solve_setup().map(std::sync::Arc::new),
+            };
+            match solved {
                 Ok(response) => {
+                    let mut cache = self.def.solved.lock().unwrap_or_else(|e| e.into_inner());
+                    cache.retain(|(setup, _)| *setup != self.setup);
+                    cache.insert(0, (self.setup.clone(), response.clone()));
+                    cache.truncate(SOLVED_KEPT);
+                    drop(cache);
                     self.solved = Some(Solved {
                         setup: self.setup.clone(),
                         response,
@@ -992,6 +1016,27 @@ mod refusals {
                 e
             );
         }
+    }
+
+    /// Instances of one definition with the same parameters share one solved train (the
+    /// second initialises without solving); other parameters are solved for themselves; a
+    /// reset instance finds its solution again.
+    #[test]
+    fn instances_with_the_same_setup_share_the_solved_train() {
+        let text = include_str!("../../../configs/freight.json");
+        let mut a = ConfiguredVehicle::from_text(text).expect("valid");
+        let mut b = ConfiguredVehicle::from_text(text).expect("valid");
+        a.exit_initialization(&Quiet).expect("solved");
+        b.exit_initialization(&Quiet).expect("solved");
+        let response = |m: &ConfiguredVehicle| m.solved.as_ref().expect("solved").response.clone();
+        assert!(std::sync::Arc::ptr_eq(&response(&a), &response(&b)));
+        let mut c = b.reset();
+        set(&mut c, "v", 20.0);
+        c.exit_initialization(&Quiet).expect("solved");
+        assert!(!std::sync::Arc::ptr_eq(&response(&a), &response(&c)));
+        let mut d = c.reset();
+        d.exit_initialization(&Quiet).expect("solved");
+        assert!(std::sync::Arc::ptr_eq(&response(&a), &response(&d)));
     }
 
     /// A forged FMU state (a valid envelope around an amplitude of 1e308) is refused, and the
