@@ -486,12 +486,12 @@ impl<M: FmuModel> Instance<M> {
     pub fn do_step(&mut self, communication_point: f64, h: f64) -> Outcome {
         if !(h.is_finite() && h > 0.0) {
             return Err(Failure(format!(
-                "fmi2DoStep: communicationStepSize = {h}; allowed is a finite number > 0"
+                "fmi2DoStep: communicationStepSize = {h:?}; allowed is a finite number > 0"
             )));
         }
         if h > MAX_STEP {
             return Err(Failure(format!(
-                "fmi2DoStep: communicationStepSize = {h} s; allowed is at most {MAX_STEP:e} s (several \
+                "fmi2DoStep: communicationStepSize = {h:?} s; allowed is at most {MAX_STEP:e} s (several \
                  steps for a longer time)"
             )));
         }
@@ -501,14 +501,14 @@ impl<M: FmuModel> Instance<M> {
         let tolerance = (COMMUNICATION_POINT_TOLERANCE * now.abs() + 1e-15).min(0.5 * h);
         if !communication_point.is_finite() || (communication_point - now).abs() > tolerance {
             return Err(Failure(format!(
-                "fmi2DoStep: currentCommunicationPoint = {communication_point} s but the FMU is at \
-                 t = {now} s (relative tolerance {COMMUNICATION_POINT_TOLERANCE:e})"
+                "fmi2DoStep: currentCommunicationPoint = {communication_point:?} s but the FMU is at \
+                 t = {now:?} s (relative tolerance {COMMUNICATION_POINT_TOLERANCE:e})"
             )));
         }
         if let Some(stop) = self.stop_time {
             if now + h > stop + 1e-9 * stop.abs().max(h) {
                 return Err(Failure(format!(
-                    "fmi2DoStep: a step to t = {} s passes the stop time {stop} s of fmi2SetupExperiment",
+                    "fmi2DoStep: a step to t = {:?} s passes the stop time {stop:?} s of fmi2SetupExperiment",
                     now + h
                 )));
             }
@@ -526,7 +526,7 @@ impl<M: FmuModel> Instance<M> {
                 // before the step.
                 self.state = FmiState::StepFailed;
                 return self.discard(&format!(
-                    "fmi2DoStep: the step from t = {now} s by h = {h} s cannot be completed: {why}"
+                    "fmi2DoStep: the step from t = {now:?} s by h = {h:?} s cannot be completed: {why}"
                 ));
             }
             Err(e) => return Err(e.into()),
@@ -535,7 +535,7 @@ impl<M: FmuModel> Instance<M> {
             self.sink().emit(
                 fmi2Status_fmi2OK,
                 LOG_ALL,
-                &format!("fmi2DoStep: t = {communication_point} s, h = {h} s"),
+                &format!("fmi2DoStep: t = {communication_point:?} s, h = {h:?} s"),
             );
         }
         Ok(status.into())
