@@ -281,3 +281,19 @@ def test_exported_fmus_warn_as_trackvehicle_does(exported):
     assert [k for k, st in enumerate(statuses) if st == WARNING] == losses
     assert sum("contact 1 (coach.wheelset1) lost" in m for m in s.messages(WARNING)) == len(losses)
     s.free()
+
+
+def test_output_derivatives_of_an_exported_fmu_are_its_rates(exported):
+    """fmi2GetRealOutputDerivatives through fmpy: the first and second derivatives of the
+    carbody's bounce are its _dot and _ddot outputs, of x the speed."""
+    _, d, md = exported("coach")
+    assert md.coSimulation.maxOutputDerivativeOrder == 2
+    s = Slave(d, md)
+    s.init({"initial.coach.carbody.z": 0.01, "initial.coach.bogie1.psi": 0.002})
+    s.run([1e-3] * 20, ["x"])
+    z = s.vr["coach.carbody.z"]
+    d1, d2 = s.fmu.getRealOutputDerivatives([z, z], [1, 2])
+    dot, ddot = s.get(["coach.carbody.z_dot", "coach.carbody.z_ddot"])
+    assert abs(d1 - dot) <= 1e-12 * abs(dot) and abs(d2 - ddot) <= 1e-10 * abs(ddot)
+    assert s.fmu.getRealOutputDerivatives([s.vr["x"]], [1])[0] == 30.0
+    s.free()

@@ -599,7 +599,7 @@ impl FmuModel for ConfiguredVehicle {
         default_experiment: (0.0, 2.0, 1e-3),
         units: UNITS,
         can_interpolate_inputs: false,
-        max_output_derivative_order: 0,
+        max_output_derivative_order: 2,
         provides_directional_derivative: false,
         state_magic: b"TVTRAIN1",
         state_version: 1,
@@ -757,6 +757,46 @@ impl FmuModel for ConfiguredVehicle {
             _ => {}
         }
         self.fresh = false;
+    }
+
+    /// d^n y / dt^n, n = 1 or 2, of outputs (exact: each mode carries w^n).
+    fn get_output_derivatives(
+        &mut self,
+        _state: FmiState,
+        rows: &[Access],
+        orders: &[i32],
+        out: &mut [f64],
+    ) -> Result<(), FmuError> {
+        if let Some(k) = orders.iter().position(|o| !(1..=2).contains(o)) {
+            return Err(FmuError::InvalidArgument {
+                function: "fmi2GetRealOutputDerivatives",
+                what: format!("order {} (entry {k})", orders[k]),
+                allowed: "orders 1 and 2 (maxOutputDerivativeOrder = 2)".into(),
+            });
+        }
+        self.solve()?;
+        let response = &self.solved.as_ref().expect("solved").response;
+        let initial;
+        let state = match &self.state {
+            Some(s) => s,
+            None => {
+                initial = response.state_at(0.0);
+                &initial
+            }
+        };
+        for ((o, row), order) in out.iter_mut().zip(rows).zip(orders) {
+            *o = match row {
+                Access::Channel(c) => response.output_derivative(state, *c, *order as u32),
+                _ => {
+                    return Err(FmuError::InvalidArgument {
+                        function: "fmi2GetRealOutputDerivatives",
+                        what: "a value reference that is not a Real output".into(),
+                        allowed: "the Real outputs".into(),
+                    })
+                }
+            };
+        }
+        Ok(())
     }
 
     fn save(&self, _state: FmiState) -> Saved {
@@ -1037,6 +1077,58 @@ mod refusals {
         let mut d = c.reset();
         d.exit_initialization(&Quiet).expect("solved");
         assert!(std::sync::Arc::ptr_eq(&response(&a), &response(&d)));
+    }
+
+    /// fmi2GetRealOutputDerivatives: the first derivative of every displacement is its `_dot`
+    /// channel and the second its `_ddot` (formed from the mode vectors, not differentiated),
+    /// x's is v; orders beyond 2 are refused.
+    #[test]
+    fn output_derivatives_are_the_rate_channels() {
+        let mut m = coach();
+        set(&mut m, "initial.coach.carbody.z", 0.01);
+        set(&mut m, "initial.coach.bogie2.psi_dot", 0.3);
+        m.exit_initialization(&Quiet).expect("solved");
+        for _ in 0..37 {
+            m.do_step(1e-3, &Quiet).expect("a step");
+        }
+        let rows = m.table().rows();
+        let access = |name: &str| rows.iter().find(|v| v.name == name).expect(name).access;
+        // (d, rates) of every degree of freedom; compared against the largest rate of each
+        // order: a pitch's acceleration can be the small difference of the modes' large terms.
+        let mut pairs = Vec::new();
+        for dof in m.def.train.dofs.clone() {
+            let (y, dot, ddot) = (
+                access(&dof),
+                access(&format!("{dof}_dot")),
+                access(&format!("{dof}_ddot")),
+            );
+            let mut d = [0.0; 2];
+            m.get_output_derivatives(FmiState::StepComplete, &[y, y], &[1, 2], &mut d)
+                .expect("derivatives");
+            let mut rates = [0.0; 2];
+            m.get_real(FmiState::StepComplete, &[dot, ddot], &mut rates)
+                .expect("read");
+            pairs.push((dof, d, rates));
+        }
+        for k in 0..2 {
+            let scale = pairs.iter().map(|p| p.2[k].abs()).fold(0.0, f64::max);
+            for (dof, d, rates) in &pairs {
+                assert!(
+                    (d[k] - rates[k]).abs() <= 1e-12 * scale,
+                    "{dof}: order {}: {:e} vs {:e}",
+                    k + 1,
+                    d[k],
+                    rates[k]
+                );
+            }
+        }
+        let mut v = [0.0];
+        m.get_output_derivatives(FmiState::StepComplete, &[access("x")], &[1], &mut v)
+            .expect("x");
+        assert_eq!(v[0], Params::default().v);
+        assert!(m
+            .get_output_derivatives(FmiState::StepComplete, &[access("x")], &[3], &mut v)
+            .is_err());
     }
 
     /// A forged FMU state (a valid envelope around an amplitude of 1e308) is refused, and the

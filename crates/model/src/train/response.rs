@@ -376,6 +376,27 @@ impl TrainResponse {
         }
     }
 
+    /// d^n y / dt^n of channel `c` (an index into [`TrainResponse::channels`]) at the state's
+    /// time, n >= 1: each mode's term is a_k e^{w_k t}, so its derivative carries w_k^n (exact);
+    /// the positions `x` and `contactN.x` grow like v t.
+    pub fn output_derivative(&self, state: &TrainState, c: usize, order: u32) -> f64 {
+        let nc = self.channels.len();
+        let mut acc = 0.0;
+        for (r, (q, w)) in state.q64.iter().zip(&state.w).enumerate() {
+            let k = C64::new(self.coef_re[r * nc + c], self.coef_im[r * nc + c]);
+            acc += (k * q * w.powu(order)).re;
+        }
+        if order == 1
+            && matches!(
+                self.channels[c],
+                TrainChannel::X | TrainChannel::ContactX { .. }
+            )
+        {
+            acc += self.params.v;
+        }
+        acc
+    }
+
     /// Every channel at the state's time.
     pub fn outputs(&self, state: &TrainState) -> Vec<f64> {
         let mut out = vec![0.0; self.channels.len()];
