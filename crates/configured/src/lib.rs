@@ -239,9 +239,10 @@ fn rows(
         display_unit: Some("km/h"),
         access: Access::VCritical,
         group: None,
+        // v_cr = (4 E I s / (rho A)^2)^(1/4): not the foundation's damping.
         initial: Dependencies {
-            groups: &[BEAM],
-            names: &[],
+            groups: &[],
+            names: &["track.rho", "track.A", "track.I", "track.E", "track.s"],
             kind: None,
         },
         step: Dependencies::NONE,
@@ -261,6 +262,28 @@ fn rows(
     });
     for (c, (channel, name)) in channels.iter().enumerate() {
         let (unit, description) = describe(train, *channel);
+        // At t = 0, x is 0 and a contact's position its wheel's place in the train; every
+        // other output depends on the whole setup.
+        let initial = match channel {
+            TrainChannel::X => Dependencies::NONE,
+            TrainChannel::ContactX { wheel } => {
+                let w = &train.wheels[*wheel];
+                let vehicle = w.split('.').next().unwrap_or_default();
+                let names: Vec<&'static str> = fields
+                    .iter()
+                    .filter(|f| {
+                        f.name == format!("{vehicle}.position") || f.name == format!("{w}.x")
+                    })
+                    .map(|f| leak(f.name.clone()))
+                    .collect();
+                Dependencies {
+                    groups: &[],
+                    names: Box::leak(names.into_boxed_slice()),
+                    kind: None,
+                }
+            }
+            _ => every,
+        };
         rows.push(Variable {
             name: leak(name.clone()),
             description: leak(description),
@@ -271,7 +294,7 @@ fn rows(
             display_unit: display(unit),
             access: Access::Channel(c),
             group: None,
-            initial: every,
+            initial,
             step: Dependencies::NONE,
         });
     }
@@ -1129,6 +1152,42 @@ mod refusals {
         assert!(m
             .get_output_derivatives(FmiState::StepComplete, &[access("x")], &[3], &mut v)
             .is_err());
+    }
+
+    /// InitialUnknowns both ways for the rows declared narrowly: each parameter moved by 1 %
+    /// (a zero one set to a small value) moves x never, contact1.x and contact4.x exactly when
+    /// it is one they list, v_critical exactly when it is one of its five.
+    #[test]
+    fn narrow_initial_dependencies_are_exact() {
+        let base = coach();
+        let rows = base.table().rows();
+        let watched: Vec<_> = ["x", "contact1.x", "contact4.x", "v_critical"]
+            .iter()
+            .map(|n| rows.iter().find(|v| v.name == *n).expect(n))
+            .collect();
+        let read = |m: &mut ConfiguredVehicle| -> Vec<f64> {
+            let access: Vec<Access> = watched.iter().map(|v| v.access).collect();
+            let mut out = vec![0.0; access.len()];
+            m.get_real(FmiState::InitializationMode, &access, &mut out)
+                .expect("read");
+            out
+        };
+        let mut reference = coach();
+        let before = read(&mut reference);
+        for p in rows.iter().filter(|v| v.causality == Causality::Parameter) {
+            let mut m = coach();
+            let mut x = [0.0];
+            m.get_real(FmiState::Instantiated, &[p.access], &mut x)
+                .expect("read");
+            let moved = if x[0] == 0.0 { 1e-4 } else { x[0] * 1.01 };
+            m.set(&p.access, Value::Real(moved));
+            let after = read(&mut m);
+            for (k, v) in watched.iter().enumerate() {
+                let declared = v.initial.names.contains(&p.name);
+                let changed = after[k] != before[k];
+                assert_eq!(changed, declared, "{} by {}", v.name, p.name);
+            }
+        }
     }
 
     /// A forged FMU state (a valid envelope around an amplitude of 1e308) is refused, and the
