@@ -63,6 +63,15 @@ def test_exported_fmus_validate_and_name_the_parts_of_their_configuration(export
                 assert f"{v['name']}.{s['name']}.F" in names
                 assert f"{v['name']}.{s['name']}.stiffness" in names
         assert {"v", "v_critical", "modes.count", "track.s", "x"} <= names
+        # Every Real parameter but a vehicle's position along the train carries its documented
+        # range as min and max, and its start value lies in it.
+        for v in md.modelVariables:
+            if v.causality == "parameter" and v.type == "Real":
+                if v.name.endswith(".position"):
+                    assert v.min is None and v.max is None, v.name
+                    continue
+                assert v.min is not None and v.max is not None, v.name
+                assert float(v.min) <= float(v.start) <= float(v.max), v.name
         guids.add(md.guid)
         with zipfile.ZipFile(path) as z:
             binaries.add(z.read("binaries/linux64/TrackVehicleTrain.so"))

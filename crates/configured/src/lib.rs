@@ -771,6 +771,24 @@ impl FmuModel for ConfiguredVehicle {
         Ok(())
     }
 
+    /// The documented ranges: the track's, v's and g's (TrackVehicle's), each number's of the
+    /// configuration's rules, the offsets' limits.
+    fn range(&self, row: &Access) -> Option<(f64, f64)> {
+        match *row {
+            Access::Track(k) => Some(Params::ranges()[k]),
+            Access::Field(i) => self.def.fields[i].range,
+            Access::Initial(i) => {
+                let limit = if i < self.def.train.dofs.len() {
+                    OFFSET_LIMIT
+                } else {
+                    RATE_LIMIT
+                };
+                Some((-limit, limit))
+            }
+            _ => None,
+        }
+    }
+
     fn set(&mut self, row: &Access, value: Value) {
         let Value::Real(x) = value else { return };
         match *row {

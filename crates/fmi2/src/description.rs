@@ -165,6 +165,10 @@ struct RealXml {
     unit: Option<&'static str>,
     #[serde(rename = "@displayUnit", skip_serializing_if = "Option::is_none")]
     display_unit: Option<&'static str>,
+    #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+    min: Option<f64>,
+    #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+    max: Option<f64>,
     #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
     start: Option<f64>,
 }
@@ -273,9 +277,15 @@ fn build<M: FmuModel>(model: &M, guid: String) -> Description {
         let (mut real, mut integer, mut boolean) = (None, None, None);
         match v.ty {
             ScalarType::Real => {
+                let range = match v.causality {
+                    Causality::Parameter => model.range(&v.access),
+                    _ => None,
+                };
                 real = Some(RealXml {
                     unit: v.unit,
                     display_unit: v.display_unit,
+                    min: range.map(|r| r.0),
+                    max: range.map(|r| r.1),
                     start: match start {
                         Some(Value::Real(x)) => Some(x),
                         _ => None,

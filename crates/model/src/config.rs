@@ -170,6 +170,43 @@ const REACH: f64 = 50.0;
 /// Two wheelsets closer than this along the train coincide [m].
 const MIN_WHEEL_SPACING: f64 = 0.2;
 
+/// The range the validation holds a field to (the same constants: one place).
+fn range_of(field: Field) -> Option<(f64, f64)> {
+    let contact = |stiffness: bool| {
+        let name = if stiffness {
+            "contact.sH"
+        } else {
+            "contact.kH"
+        };
+        let k = Params::names()
+            .iter()
+            .position(|n| *n == name)
+            .expect("a parameter");
+        Params::ranges()[k]
+    };
+    Some(match field {
+        Field::Position { .. } => return None,
+        Field::BodyMass { .. } | Field::WheelsetMass { .. } => MASS,
+        Field::BodyPitchInertia { .. } => INERTIA,
+        Field::SuspensionStiffness { .. } | Field::CouplerStiffness { .. } => STIFFNESS,
+        Field::SuspensionDamping { .. } | Field::CouplerDamping { .. } => DAMPING,
+        Field::BodyX { .. }
+        | Field::WheelsetX { .. }
+        | Field::SuspensionX { .. }
+        | Field::CouplerX { .. } => (-REACH, REACH),
+        Field::Contact { stiffness } | Field::WheelsetContact { stiffness, .. } => {
+            contact(stiffness)
+        }
+        Field::DragA { .. } => DRAG_A,
+        Field::DragH { .. } => DRAG_H,
+    })
+}
+
+/// The drag coefficient's range [N s^2/m^2] and the drag line's height's [m] (those of the
+/// wagon's vehicle.a and vehicle.h).
+const DRAG_A: (f64, f64) = (0.0, 1e3);
+const DRAG_H: (f64, f64) = (-20.0, 20.0);
+
 /// Checks that `x` is a finite number within `range`, naming `path` and `unit` otherwise.
 fn within(path: &str, x: f64, range: (f64, f64), unit: &str) -> Result<(), ConfigError> {
     if x.is_finite() && range.0 <= x && x <= range.1 {
@@ -549,8 +586,8 @@ impl VehicleConfig {
                     format!("no body \"{}\" in vehicle \"{}\"", d.body, self.name),
                 );
             }
-            within(&format!("{at}.drag.a"), d.a, (0.0, 1e3), "N s2/m2")?;
-            within(&format!("{at}.drag.h"), d.h, (-20.0, 20.0), "m")?;
+            within(&format!("{at}.drag.a"), d.a, DRAG_A, "N s2/m2")?;
+            within(&format!("{at}.drag.h"), d.h, DRAG_H, "m")?;
         }
         Ok(())
     }

@@ -214,6 +214,13 @@ pub trait FmuModel: Sized + Send + 'static {
         no_rows("Boolean", rows.len())
     }
 
+    /// The documented range [min, max] of a Real parameter, written as its `min` and `max`
+    /// attributes in modelDescription.xml (masters show it and check start values against
+    /// it). Default: none written.
+    fn range(&self, _row: &Self::Access) -> Option<(f64, f64)> {
+        None
+    }
+
     /// The model's own check of a value before it is set, after the glue's (known, settable
     /// now, finite): every value of a call is checked before any is set. Default: none, the
     /// ranges are checked at initialisation.

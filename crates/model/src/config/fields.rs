@@ -82,6 +82,9 @@ pub struct NamedField {
     /// SI unit, in the FMI unit names (`kg`, `kg.m2`, `N/m`, `N.s/m`, `m`, `N.s2/m2`).
     pub unit: &'static str,
     pub description: String,
+    /// The range [`TrainConfig::validate`] holds it to (`None`: any finite number, a vehicle's
+    /// position along the train).
+    pub range: Option<(f64, f64)>,
 }
 
 fn contact_slot(c: &mut ContactConfig, stiffness: bool) -> &mut f64 {
@@ -159,12 +162,14 @@ impl TrainConfig {
     pub fn fields(&self) -> Vec<NamedField> {
         let mut out = Vec::new();
         let mut push = |field, name: String, path: String, unit, description: String| {
+            let range = super::range_of(field);
             out.push(NamedField {
                 field,
                 name,
                 path,
                 unit,
                 description,
+                range,
             })
         };
         if self.contact.is_some() {
