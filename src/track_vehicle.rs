@@ -774,13 +774,7 @@ impl FmuModel for TrackVehicle {
         orders: &[i32],
         out: &mut [f64],
     ) -> Result<(), FmuError> {
-        if let Some(k) = orders.iter().position(|o| !(1..=2).contains(o)) {
-            return Err(FmuError::InvalidArgument {
-                function: "fmi2GetRealOutputDerivatives",
-                what: format!("order {} (entry {k})", orders[k]),
-                allowed: "orders 1 and 2 (maxOutputDerivativeOrder = 2)".into(),
-            });
-        }
+        crate::fmu::check_derivative_orders(orders, Self::INFO.max_output_derivative_order)?;
         self.view(state)?;
         let Some(s) = self.solved.as_ref() else {
             return Err(FmuError::Model("the model is not solved".into()));

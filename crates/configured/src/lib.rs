@@ -808,13 +808,10 @@ impl FmuModel for ConfiguredVehicle {
         orders: &[i32],
         out: &mut [f64],
     ) -> Result<(), FmuError> {
-        if let Some(k) = orders.iter().position(|o| !(1..=2).contains(o)) {
-            return Err(FmuError::InvalidArgument {
-                function: "fmi2GetRealOutputDerivatives",
-                what: format!("order {} (entry {k})", orders[k]),
-                allowed: "orders 1 and 2 (maxOutputDerivativeOrder = 2)".into(),
-            });
-        }
+        trackvehicle_fmi2::fmu::check_derivative_orders(
+            orders,
+            Self::INFO.max_output_derivative_order,
+        )?;
         self.solve()?;
         let response = &self.solved.as_ref().expect("solved").response;
         let initial;
@@ -903,12 +900,29 @@ mod tests {
         ("train4", include_str!("../../../configs/train4.json")),
     ];
 
-    struct Quiet;
+    /// A log that drops everything.
+    pub(super) struct Quiet;
     impl LogSink for Quiet {
         fn is_on(&self, _category: usize) -> bool {
             false
         }
         fn log(&self, _warning: bool, _category: usize, _message: &str) {}
+    }
+
+    /// The accessor of the row named `name`.
+    pub(super) fn access(m: &ConfiguredVehicle, name: &str) -> Access {
+        m.table()
+            .rows()
+            .iter()
+            .find(|v| v.name == name)
+            .expect(name)
+            .access
+    }
+
+    /// Sets the Real row named `name`.
+    pub(super) fn set(m: &mut ConfiguredVehicle, name: &str, x: f64) {
+        let a = access(m, name);
+        m.set(&a, Value::Real(x));
     }
 
     /// Records the warnings.
@@ -930,15 +944,7 @@ mod tests {
     #[test]
     fn a_lost_contact_is_reported_once() {
         let mut m = ConfiguredVehicle::from_text(SHIPPED[1].1).expect("valid");
-        let at = |m: &ConfiguredVehicle, name: &str| {
-            m.table()
-                .rows()
-                .iter()
-                .find(|v| v.name == name)
-                .expect(name)
-                .access
-        };
-        let lift = at(&m, "initial.coach.wheelset1.Z");
+        let lift = access(&m, "initial.coach.wheelset1.Z");
         m.set(&lift, Value::Real(-5e-3));
         let log = Recorder::default();
         assert_eq!(
@@ -947,7 +953,7 @@ mod tests {
         );
         assert_eq!(log.0.borrow().len(), 1, "{:?}", log.0.borrow());
         assert!(log.0.borrow()[0].contains("contact 1 (coach.wheelset1) lost"));
-        let lost = at(&m, "contact1.lost");
+        let lost = access(&m, "contact1.lost");
         let mut flag = [false];
         m.get_boolean(FmiState::StepComplete, &[lost], &mut flag)
             .expect("read");
@@ -1009,23 +1015,15 @@ mod tests {
     fn parameters_reach_the_model_and_invalid_ones_are_named() {
         let text = SHIPPED[1].1;
         let mut m = ConfiguredVehicle::from_text(text).expect("valid");
-        let row = |m: &ConfiguredVehicle, name: &str| {
-            m.table()
-                .rows()
-                .iter()
-                .find(|v| v.name == name)
-                .expect(name)
-                .access
-        };
         let force = |m: &mut ConfiguredVehicle| {
             let mut x = [0.0];
-            let a = row(m, "contact1.F");
+            let a = access(m, "contact1.F");
             m.get_real(FmiState::Instantiated, &[a], &mut x)
                 .expect("read");
             x[0]
         };
         let light = force(&mut m);
-        let mass = row(&m, "coach.carbody.mass");
+        let mass = access(&m, "coach.carbody.mass");
         m.set(&mass, Value::Real(40000.0));
         let heavy = force(&mut m);
         // A quarter of the 8 t more on each of the four wheels, statically determinate.
@@ -1045,29 +1043,11 @@ mod tests {
 
 #[cfg(test)]
 mod refusals {
+    use super::tests::{access, set, Quiet};
     use super::*;
-
-    struct Quiet;
-    impl LogSink for Quiet {
-        fn is_on(&self, _category: usize) -> bool {
-            false
-        }
-        fn log(&self, _warning: bool, _category: usize, _message: &str) {}
-    }
 
     fn coach() -> ConfiguredVehicle {
         ConfiguredVehicle::from_text(include_str!("../../../configs/coach.json")).expect("valid")
-    }
-
-    fn set(m: &mut ConfiguredVehicle, name: &str, x: f64) {
-        let a = m
-            .table()
-            .rows()
-            .iter()
-            .find(|v| v.name == name)
-            .expect(name)
-            .access;
-        m.set(&a, Value::Real(x));
     }
 
     /// The track, v and g are held to their documented ranges (a red team's g = 1e308 gave
@@ -1132,16 +1112,14 @@ mod refusals {
         for _ in 0..37 {
             m.do_step(1e-3, &Quiet).expect("a step");
         }
-        let rows = m.table().rows();
-        let access = |name: &str| rows.iter().find(|v| v.name == name).expect(name).access;
         // (d, rates) of every degree of freedom; compared against the largest rate of each
         // order: a pitch's acceleration can be the small difference of the modes' large terms.
         let mut pairs = Vec::new();
         for dof in m.def.train.dofs.clone() {
             let (y, dot, ddot) = (
-                access(&dof),
-                access(&format!("{dof}_dot")),
-                access(&format!("{dof}_ddot")),
+                access(&m, &dof),
+                access(&m, &format!("{dof}_dot")),
+                access(&m, &format!("{dof}_ddot")),
             );
             let mut d = [0.0; 2];
             m.get_output_derivatives(FmiState::StepComplete, &[y, y], &[1, 2], &mut d)
@@ -1164,11 +1142,11 @@ mod refusals {
             }
         }
         let mut v = [0.0];
-        m.get_output_derivatives(FmiState::StepComplete, &[access("x")], &[1], &mut v)
+        m.get_output_derivatives(FmiState::StepComplete, &[access(&m, "x")], &[1], &mut v)
             .expect("x");
         assert_eq!(v[0], Params::default().v);
         assert!(m
-            .get_output_derivatives(FmiState::StepComplete, &[access("x")], &[3], &mut v)
+            .get_output_derivatives(FmiState::StepComplete, &[access(&m, "x")], &[3], &mut v)
             .is_err());
     }
 

@@ -291,6 +291,19 @@ pub trait FmuModel: Sized + Send + 'static {
     }
 }
 
+/// Refuses fmi2GetRealOutputDerivatives orders outside 1..=`max` (the model's
+/// maxOutputDerivativeOrder), naming the first.
+pub fn check_derivative_orders(orders: &[i32], max: u32) -> Result<(), FmuError> {
+    match orders.iter().position(|o| !(1..=max as i32).contains(o)) {
+        Some(k) => Err(FmuError::InvalidArgument {
+            function: "fmi2GetRealOutputDerivatives",
+            what: format!("order {} (entry {k})", orders[k]),
+            allowed: format!("orders 1 to {max} (maxOutputDerivativeOrder = {max})"),
+        }),
+        None => Ok(()),
+    }
+}
+
 fn no_rows(ty: &str, n: usize) -> Result<(), FmuError> {
     if n == 0 {
         Ok(())
