@@ -880,7 +880,7 @@ impl FmuModel for TrackVehicle {
             if let Some(o) = o {
                 for (k, dk) in knowns.iter().zip(dv_known) {
                     if let Access::Input(i) = k {
-                        *dv += d[o][i.index()] * dk;
+                        *dv += d[(o, i.index())] * dk;
                     }
                 }
             }

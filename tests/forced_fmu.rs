@@ -21,7 +21,7 @@ fn declared_feed_through_is_the_forced_models() {
         .collect();
     for (name, o) in rows {
         let row = table.rows().iter().find(|v| v.name == name).unwrap();
-        let d = &forced.model.d[o];
+        let d = forced.model.d.row(o);
         let scale = d.iter().map(|x| x.abs()).fold(0.0, f64::max);
         for input in Input::ALL {
             let nonzero = d[input.index()].abs() > 1e-12 * scale && scale > 0.0;

@@ -123,7 +123,7 @@ fn release_with_the_rail_in_its_static_bowl_matches_the_finite_element_solver() 
     let start = forced.release_from_static_bowl(&initial, [0.0; INPUTS]);
     // The start holds the offsets (z_i = z_0 - L_i psi at the carbody points), to the round-off
     // of the projection onto the modes and back (1.9e-15 m of 10 mm with the defaults' fit).
-    let none = Inputs::default();
+    let none: Inputs = Inputs::default();
     let z1 = forced
         .model
         .output(&start, &none, Channel::CarbodyZ1.index());

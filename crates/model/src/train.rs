@@ -23,7 +23,9 @@ use crate::error::ModelError;
 use crate::params::Params;
 use crate::system::Characteristic;
 
+pub mod forced;
 pub mod response;
+pub use forced::{TrainForced, TrainInput};
 pub use response::{TrainChannel, TrainResponse, TrainState};
 
 /// A vehicle's bodies and wheelsets by name: the bounce dof, the pitch dof if any, the train

@@ -20,11 +20,12 @@
 use num_complex::Complex64 as C64;
 
 use super::fit::{vector_fit, FitProblem, Pole, RationalFit};
-use crate::beam::MovingBeam;
+use crate::beam::{Factored, MovingBeam};
 use crate::error::ModelError;
 use crate::params::Params;
 
-/// Fitted functions: B(0), B(L_1 - L_2), B(L_2 - L_1), B(xi_p - L_1), B(xi_p - L_2).
+/// The wagon's fitted functions: B(0), B(L_1 - L_2), B(L_2 - L_1), B(xi_p - L_1),
+/// B(xi_p - L_2).
 pub const FUNCTIONS: usize = 5;
 
 /// Below this fraction of its largest value over the band a function is held to an absolute
@@ -125,32 +126,24 @@ struct Sampled {
     values: Vec<Vec<C64>>,
 }
 
+/// How the functions are sampled at one frequency: `values(factored beam, out)`.
+type Sampler<'a> = &'a dyn Fn(&Factored, &mut [C64]);
+
 impl Sampled {
     fn new(
         beam: &MovingBeam,
-        etas: &[f64; FUNCTIONS],
+        functions: usize,
+        sample: Sampler<'_>,
         omega: Vec<f64>,
     ) -> Result<Sampled, ModelError> {
-        let mut values: Vec<Vec<C64>> = (0..FUNCTIONS)
+        let mut values: Vec<Vec<C64>> = (0..functions)
             .map(|_| Vec::with_capacity(omega.len()))
             .collect();
-        // B(L_2 - L_1) and B(0), and the probe's two, are pairs L = L_1 - L_2 apart: their
-        // exponentials are shared (beam.rs, PairGreen).
-        let span = etas[1];
+        let mut row = vec![C64::new(0.0, 0.0); functions];
         for &om in &omega {
-            let f = beam.factor(C64::new(0.0, om))?;
-            let pair = f.pair(span);
-            let [behind, _] = pair.values(&f, etas[2]);
-            let [probe1, probe2] = pair.values(&f, etas[3]);
-            let row = [
-                f.green_value(0.0),
-                f.green_value(span),
-                behind,
-                probe1,
-                probe2,
-            ];
-            for (v, x) in values.iter_mut().zip(row) {
-                v.push(x);
+            sample(&beam.factor(C64::new(0.0, om))?, &mut row);
+            for (v, x) in values.iter_mut().zip(&row) {
+                v.push(*x);
             }
         }
         Ok(Sampled { omega, values })
@@ -168,7 +161,7 @@ impl Sampled {
     /// Largest weighted error of `fit` and its frequency [rad/s], over omega <= `up_to`.
     fn error(&self, fit: &RationalFit, weight: &[Vec<f64>], up_to: f64) -> (f64, f64) {
         let mut worst = (0.0, 0.0);
-        let (mut phi, mut at) = (Vec::new(), [C64::new(0.0, 0.0); FUNCTIONS]);
+        let (mut phi, mut at) = (Vec::new(), vec![C64::new(0.0, 0.0); self.values.len()]);
         for (j, &om) in self
             .omega
             .iter()
@@ -271,7 +264,7 @@ pub fn fit_beam_with<T>(
     p: &Params,
     probe_xi: f64,
     set: &FitSettings,
-    mut accept: impl FnMut(BeamFit) -> Result<T, Refusal>,
+    accept: impl FnMut(BeamFit) -> Result<T, Refusal>,
 ) -> Result<T, ModelError> {
     let beam = MovingBeam::new(p);
     let l = p.oriented_lengths();
@@ -282,6 +275,37 @@ pub fn fit_beam_with<T>(
         probe_xi - l[0],
         probe_xi - l[1],
     ];
+    // B(L_2 - L_1) and B(0), and the probe's two, are pairs L = L_1 - L_2 apart: their
+    // exponentials are shared (beam.rs, PairGreen).
+    let sample = |f: &Factored, out: &mut [C64]| {
+        let span = etas[1];
+        let pair = f.pair(span);
+        let [behind, _] = pair.values(f, etas[2]);
+        let [probe1, probe2] = pair.values(f, etas[3]);
+        out.copy_from_slice(&[
+            f.green_value(0.0),
+            f.green_value(span),
+            behind,
+            probe1,
+            probe2,
+        ]);
+    };
+    fit_receptances(&beam, &etas, &sample, 3, set, accept)
+}
+
+/// Fits B(eta_c, s) for each separation in `etas` (sampled by `sample`, which writes them in
+/// that order) with common poles: the order raised until the fit meets `set.bound` on the
+/// validation grid, each fit that does offered to `accept` as in [`fit_beam_with`]. The first
+/// attempt places the poles by the first `first_relocation` functions (the further ones by all).
+pub fn fit_receptances<T>(
+    beam: &MovingBeam,
+    etas: &[f64],
+    sample: Sampler<'_>,
+    first_relocation: usize,
+    set: &FitSettings,
+    mut accept: impl FnMut(BeamFit) -> Result<T, Refusal>,
+) -> Result<T, ModelError> {
+    let beam = *beam;
     let eta_max = etas.iter().map(|e| e.abs()).fold(0.0, f64::max);
     let two_pi = 2.0 * std::f64::consts::PI;
     let lo = two_pi * 0.02;
@@ -292,8 +316,9 @@ pub fn fit_beam_with<T>(
     // it): checked there as well.
     mid.extend(around_branch_point(&beam, 24, lo, two_pi * set.f_check));
     let cut = beam.cut();
-    let dense = Sampled::new(&beam, &etas, grid)?;
-    let between = Sampled::new(&beam, &etas, mid)?;
+    let functions = etas.len();
+    let dense = Sampled::new(&beam, functions, sample, grid)?;
+    let between = Sampled::new(&beam, functions, sample, mid)?;
     let scale: Vec<f64> = dense
         .values
         .iter()
@@ -366,7 +391,7 @@ pub fn fit_beam_with<T>(
             weight: &first_w,
             relocation_weight: &relocation_w,
             at_zero: &at_zero,
-            relocate_with: 3,
+            relocate_with: first_relocation,
             relocation_stride: 1,
         };
         let start = start_poles(set.pairs, set.f_max, cut.re_max);
@@ -388,7 +413,7 @@ pub fn fit_beam_with<T>(
             weight: &dense_w,
             relocation_weight: &relocation_w,
             at_zero: &at_zero,
-            relocate_with: FUNCTIONS,
+            relocate_with: functions,
             relocation_stride: dense.omega.len() / (RELOCATION_SAMPLES_PER_PAIR * pairs),
         };
         // Warm start: the last attempt's poles and the new pairs spread over the band.

@@ -154,7 +154,7 @@ impl ForcedResponse {
         {
             x[k] = v;
         }
-        self.model.from_physical(&x, u)
+        self.model.from_physical(&x, &u)
     }
 }
 

@@ -19,7 +19,7 @@ use num_complex::Complex64 as C64;
 
 use super::eigen::balance;
 use super::modal::{diagonalise, Diagonal};
-use super::realization::{Realization, OUTPUTS};
+use super::realization::Realization;
 use super::INPUTS;
 use crate::cmath::{expm1, phi1};
 use crate::error::ModelError;
@@ -49,15 +49,18 @@ pub struct ForcedModel {
     pub lambda: Vec<C64>,
     /// 2 for a conjugate pair, 1 for a real mode.
     weight: Vec<f64>,
-    /// beta[k][i]: input i's drive of mode k.
-    beta: Vec<[C64; INPUTS]>,
+    /// Number of inputs and of outputs (the realization's).
+    inputs: usize,
+    outputs: usize,
+    /// beta[k * inputs + i]: input i's drive of mode k.
+    beta: Vec<C64>,
     /// out[o][k] = weight_k (C v_k)_o: output o from mode k.
     out: Vec<Vec<C64>>,
-    /// Feed-through of the inputs and of their rates (OUTPUTS x INPUTS).
-    pub d: [[f64; INPUTS]; OUTPUTS],
-    pub d1: [[f64; INPUTS]; OUTPUTS],
+    /// Feed-through of the inputs and of their rates (outputs x inputs).
+    pub d: DMatrix<f64>,
+    pub d1: DMatrix<f64>,
     /// The physical feed-through D_0 (the outputs' dependence on the inputs at the release).
-    pub d0: [[f64; INPUTS]; OUTPUTS],
+    pub d0: DMatrix<f64>,
     /// The hot path's layout of beta, out, d and d1.
     hot: Tables,
     /// The state jump per unit input jump, for starting from a physical state.
@@ -71,23 +74,39 @@ pub struct ForcedModel {
 }
 
 /// The inputs at a state's time: values and rates (u(t) = u + u' (t - t_state) over a step).
-/// Their owner is the caller (the FMU model): the forced state holds the amplitudes only.
+/// Their owner is the caller (the FMU model): the forced state holds the amplitudes only. The
+/// wagon's are a fixed array (the default `U`); a configuration's a vector.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Inputs {
-    pub u: [f64; INPUTS],
-    pub u_dot: [f64; INPUTS],
+pub struct Inputs<U = [f64; INPUTS]> {
+    pub u: U,
+    pub u_dot: U,
 }
 
-impl Inputs {
+/// Input values stored as a slice of known length (an array or a vector).
+pub trait InputVector: AsRef<[f64]> + AsMut<[f64]> {}
+impl<U: AsRef<[f64]> + AsMut<[f64]>> InputVector for U {}
+
+impl<U: InputVector> Inputs<U> {
     /// Every value and rate zero.
     pub fn is_zero(&self) -> bool {
-        self.u.iter().chain(&self.u_dot).all(|x| *x == 0.0)
+        self.u.as_ref().iter().chain(self.u_dot.as_ref()).all(|x| *x == 0.0)
     }
 
     /// The values after a step of h along the rates.
     pub fn advance(&mut self, h: f64) {
-        for i in 0..INPUTS {
-            self.u[i] += h * self.u_dot[i];
+        let rates = self.u_dot.as_ref();
+        for (u, r) in self.u.as_mut().iter_mut().zip(rates) {
+            *u += h * r;
+        }
+    }
+}
+
+impl Inputs<Vec<f64>> {
+    /// `n` inputs, every value and rate zero.
+    pub fn zeros(n: usize) -> Inputs<Vec<f64>> {
+        Inputs {
+            u: vec![0.0; n],
+            u_dot: vec![0.0; n],
         }
     }
 }
@@ -186,10 +205,15 @@ pub const LANES: usize = 8;
 struct Tables {
     /// Modes padded to a multiple of [`LANES`].
     padded: usize,
-    /// Per block of modes, input i's drive of mode k0 + j: beta[b].re[i][j] (zero in the
-    /// padding).
-    beta: Vec<BetaBlock>,
-    /// out_re[k * OUTPUTS + o] = Re out[o][k].
+    /// Number of inputs and of outputs.
+    inputs: usize,
+    outputs: usize,
+    /// Rows of beta per block: the inputs, at least one (a model without inputs still steps).
+    stride: usize,
+    /// Input i's drive of mode b LANES + j: beta_re[b * stride + i][j] (zero in the padding).
+    beta_re: Vec<Block>,
+    beta_im: Vec<Block>,
+    /// out_re[k * outputs + o] = Re out[o][k].
     out_re: Vec<f64>,
     out_im: Vec<f64>,
     /// The columns of d (rate false) and d1 (rate true) that are not zero (8 of the 12 for the
@@ -197,19 +221,15 @@ struct Tables {
     feed: Vec<FeedColumn>,
 }
 
-/// Every input's drive of one block of modes, by real and imaginary parts.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-struct BetaBlock {
-    re: [[f64; LANES]; INPUTS],
-    im: [[f64; LANES]; INPUTS],
-}
+/// One value per mode of a block.
+type Block = [f64; LANES];
 
 /// Input i's (or its rate's) feed-through to every output.
 #[derive(Debug, Clone, PartialEq)]
 struct FeedColumn {
     i: usize,
     rate: bool,
-    column: [f64; OUTPUTS],
+    column: Vec<f64>,
 }
 
 impl ForcedState {
@@ -235,7 +255,7 @@ impl ForcedState {
 
 impl ForcedState {
     /// True when nothing is excited: the state is zero and so are the inputs.
-    pub fn is_quiet(&self, inputs: &Inputs) -> bool {
+    pub fn is_quiet<U: InputVector>(&self, inputs: &Inputs<U>) -> bool {
         self.at_rest && inputs.is_zero()
     }
 }
@@ -264,51 +284,55 @@ impl ForcedModel {
             C64::new(ws_re[(c, k)], ws_im[(c, k)]) / dscale[c]
         });
         // beta = V^{-1} D^{-1} B and C D V, by real and imaginary parts.
-        let b_bal = DMatrix::from_fn(n, INPUTS, |c, i| r.b[(c, i)] / dscale[c]);
+        let (inputs, outputs) = (r.b.ncols(), r.c.nrows());
+        let b_bal = DMatrix::from_fn(n, inputs, |c, i| r.b[(c, i)] / dscale[c]);
         let (beta_re, beta_im) = (ws_re.tr_mul(&b_bal), ws_im.tr_mul(&b_bal));
-        let c_bal = DMatrix::from_fn(OUTPUTS, n, |o, c| r.c[(o, c)] * dscale[c]);
+        let c_bal = DMatrix::from_fn(outputs, n, |o, c| r.c[(o, c)] * dscale[c]);
         let (cv_re, cv_im) = (&c_bal * vs_re, &c_bal * vs_im);
         let weight: Vec<f64> = reps
             .iter()
             .map(|l| if l.im != 0.0 { 2.0 } else { 1.0 })
             .collect();
-        let out: Vec<Vec<C64>> = (0..OUTPUTS)
+        let out: Vec<Vec<C64>> = (0..outputs)
             .map(|o| {
                 (0..m)
                     .map(|k| weight[k] * C64::new(cv_re[(o, k)], cv_im[(o, k)]))
                     .collect()
             })
             .collect();
-        let beta: Vec<[C64; INPUTS]> = (0..m)
-            .map(|k| std::array::from_fn(|i| C64::new(beta_re[(k, i)], beta_im[(k, i)])))
+        let beta: Vec<C64> = (0..m * inputs)
+            .map(|j| C64::new(beta_re[(j / inputs, j % inputs)], beta_im[(j / inputs, j % inputs)]))
             .collect();
         let padded = m.div_ceil(LANES) * LANES;
-        let d: [[f64; INPUTS]; OUTPUTS] =
-            std::array::from_fn(|o| std::array::from_fn(|i| r.d[(o, i)]));
-        let d0: [[f64; INPUTS]; OUTPUTS] =
-            std::array::from_fn(|o| std::array::from_fn(|i| r.d0[(o, i)]));
-        let d1: [[f64; INPUTS]; OUTPUTS] =
-            std::array::from_fn(|o| std::array::from_fn(|i| r.d1[(o, i)]));
-        let mut beta_blocks = vec![BetaBlock::default(); padded / LANES];
-        for (k, b) in beta.iter().enumerate() {
-            for i in 0..INPUTS {
-                beta_blocks[k / LANES].re[i][k % LANES] = b[i].re;
-                beta_blocks[k / LANES].im[i][k % LANES] = b[i].im;
+        let stride = inputs.max(1);
+        let mut blocks_re = vec![[0.0; LANES]; padded / LANES * stride];
+        let mut blocks_im = blocks_re.clone();
+        for k in 0..m {
+            for i in 0..inputs {
+                let b = beta[k * inputs + i];
+                blocks_re[k / LANES * stride + i][k % LANES] = b.re;
+                blocks_im[k / LANES * stride + i][k % LANES] = b.im;
             }
         }
         let hot = Tables {
             padded,
-            beta: beta_blocks,
-            out_re: (0..OUTPUTS * m)
-                .map(|j| out[j % OUTPUTS][j / OUTPUTS].re)
+            inputs,
+            outputs,
+            stride,
+            beta_re: blocks_re,
+            beta_im: blocks_im,
+            out_re: (0..outputs * m)
+                .map(|j| out[j % outputs][j / outputs].re)
                 .collect(),
-            out_im: (0..OUTPUTS * m)
-                .map(|j| out[j % OUTPUTS][j / OUTPUTS].im)
+            out_im: (0..outputs * m)
+                .map(|j| out[j % outputs][j / outputs].im)
                 .collect(),
-            feed: (0..2 * INPUTS)
+            feed: (0..2 * inputs)
                 .map(|j| {
                     let (i, rate) = (j / 2, j % 2 == 1);
-                    let column = std::array::from_fn(|o| if rate { d1[o][i] } else { d[o][i] });
+                    let column = (0..outputs)
+                        .map(|o| if rate { r.d1[(o, i)] } else { r.d[(o, i)] })
+                        .collect();
                     FeedColumn { i, rate, column }
                 })
                 .filter(|c| c.column.iter().any(|x| *x != 0.0))
@@ -318,11 +342,13 @@ impl ForcedModel {
             growing: reps.iter().any(|l| l.re > 0.0),
             lambda: reps,
             weight,
+            inputs,
+            outputs,
             beta,
             out,
-            d,
-            d1,
-            d0,
+            d: r.d.clone(),
+            d1: r.d1.clone(),
+            d0: r.d0.clone(),
             hot,
             b1: r.b1.clone(),
             v_inv,
@@ -355,8 +381,8 @@ impl ForcedModel {
 
     /// The state whose physical part (vehicle q, q' and beam states) is `x` with inputs `u`:
     /// x~ = x - B_1 u, projected on the modes.
-    pub fn from_physical(&self, x: &DVector<f64>, u: [f64; INPUTS]) -> ForcedState {
-        let uv = DVector::from_column_slice(&u);
+    pub fn from_physical(&self, x: &DVector<f64>, u: &[f64]) -> ForcedState {
+        let uv = DVector::from_column_slice(u);
         let xt = x - &self.b1 * uv;
         let zeta = &self.v_inv * xt.map(|c| C64::new(c, 0.0));
         let mut s = self.quiet();
@@ -366,23 +392,36 @@ impl ForcedModel {
         s
     }
 
+    /// Number of inputs.
+    pub fn inputs(&self) -> usize {
+        self.inputs
+    }
+
+    /// Number of output rows.
+    pub fn outputs(&self) -> usize {
+        self.outputs
+    }
+
+    /// beta_k . x: mode k's drive by the input values (or rates) x.
+    fn drive(&self, k: usize, x: &[f64]) -> C64 {
+        let row = &self.beta[k * self.inputs..(k + 1) * self.inputs];
+        row.iter().zip(x).map(|(b, x)| b * x).sum()
+    }
+
     /// Whether a step by h keeps every amplitude within the floating-point range (bounded by
     /// |e^{lambda h}| |zeta| + |h phi_1| |beta . u| + |h^2 phi_2| |beta . u'| below 1e300), the
     /// factors formed for it; the state's amplitudes are not changed. Checked mode by mode only
     /// where a mode grows or an input is huge: otherwise every factor has modulus at most one
     /// and the amplitudes stay of the inputs' size.
-    pub fn check_step(
+    pub fn check_step<U: InputVector>(
         &self,
         s: &mut ForcedState,
-        inputs: &Inputs,
+        inputs: &Inputs<U>,
         h: f64,
     ) -> Result<(), ModelError> {
         self.prepare(s, h);
-        let huge = inputs
-            .u
-            .iter()
-            .chain(&inputs.u_dot)
-            .any(|x| x.abs() > 1e100);
+        let (u, u_dot) = (inputs.u.as_ref(), inputs.u_dot.as_ref());
+        let huge = u.iter().chain(u_dot).any(|x| x.abs() > 1e100);
         if !self.growing && !huge {
             return Ok(());
         }
@@ -391,8 +430,7 @@ impl ForcedModel {
         };
         for k in 0..s.n {
             let [e, f1, f2] = f.get(k);
-            let bu: C64 = (0..INPUTS).map(|i| self.beta[k][i] * inputs.u[i]).sum();
-            let bud: C64 = (0..INPUTS).map(|i| self.beta[k][i] * inputs.u_dot[i]).sum();
+            let (bu, bud) = (self.drive(k, u), self.drive(k, u_dot));
             let bound =
                 e.norm() * s.zeta(k).norm() + f1.norm() * bu.norm() + f2.norm() * bud.norm();
             let representable = bound < 1e300; // false for NaN too
@@ -426,26 +464,18 @@ impl ForcedModel {
 
     /// Advances by h with the inputs linear over the step; the inputs end at u + h u_dot.
     /// [`ForcedModel::check_step`] says beforehand whether the amplitudes stay finite.
-    pub fn step(&self, s: &mut ForcedState, inputs: &mut Inputs, h: f64) {
+    pub fn step<U: InputVector>(&self, s: &mut ForcedState, inputs: &mut Inputs<U>, h: f64) {
         self.prepare(s, h);
         let Some(f) = s.factors.as_ref() else {
             unreachable!("the factors were just formed")
         };
-        let drive = inputs.u.iter().any(|x| *x != 0.0);
-        let ramp = inputs.u_dot.iter().any(|x| *x != 0.0);
+        let (u, u_dot) = (inputs.u.as_ref(), inputs.u_dot.as_ref());
+        let drive = u.iter().any(|x| *x != 0.0);
+        let ramp = u_dot.iter().any(|x| *x != 0.0);
         if s.at_rest && !drive && !ramp {
             return;
         }
-        kernels::step(
-            &self.hot,
-            f,
-            &mut s.zr,
-            &mut s.zi,
-            &inputs.u,
-            &inputs.u_dot,
-            drive,
-            ramp,
-        );
+        kernels::step(&self.hot, f, &mut s.zr, &mut s.zi, u, u_dot, drive, ramp);
         // Without inputs the amplitudes decay until they are negligible (then zero, see the
         // kernel), and the state is at rest again; with inputs it is not.
         s.at_rest = !drive && !ramp && s.zr.iter().chain(&s.zi).all(|x| *x == 0.0);
@@ -454,64 +484,79 @@ impl ForcedModel {
         }
     }
 
-    /// Output `o` (a row of [`super::realization`]: a channel or the probe) of the forced part.
-    pub fn output(&self, s: &ForcedState, inputs: &Inputs, o: usize) -> f64 {
-        let mut acc: f64 = (0..s.n)
+    /// The feed-through of the inputs and their rates to output `o`.
+    fn feed<U: InputVector>(&self, inputs: &Inputs<U>, o: usize) -> f64 {
+        let (u, u_dot) = (inputs.u.as_ref(), inputs.u_dot.as_ref());
+        (0..self.inputs)
+            .map(|i| self.d[(o, i)] * u[i] + self.d1[(o, i)] * u_dot[i])
+            .sum()
+    }
+
+    /// Output `o` (a row of the realization: a channel or the probe) of the forced part.
+    pub fn output<U: InputVector>(&self, s: &ForcedState, inputs: &Inputs<U>, o: usize) -> f64 {
+        let modal: f64 = (0..s.n)
             .map(|k| {
                 let c = self.out[o][k];
                 c.re * s.zr[k] - c.im * s.zi[k]
             })
             .sum();
-        let (d, d1) = (&self.d[o], &self.d1[o]);
-        for i in 0..INPUTS {
-            acc += d[i] * inputs.u[i] + d1[i] * inputs.u_dot[i];
-        }
-        acc
+        modal + self.feed(inputs, o)
     }
 
     /// Sum of the magnitudes of the terms of output `o` (its rounding scale: two summation orders
     /// of the same terms differ by a few ulps of this, not of the output, where modes cancel).
-    pub fn output_scale(&self, s: &ForcedState, inputs: &Inputs, o: usize) -> f64 {
+    pub fn output_scale<U: InputVector>(
+        &self,
+        s: &ForcedState,
+        inputs: &Inputs<U>,
+        o: usize,
+    ) -> f64 {
+        let (u, u_dot) = (inputs.u.as_ref(), inputs.u_dot.as_ref());
         let mut acc = 0.0;
         for k in 0..self.lambda.len() {
             acc += self.out[o][k].norm() * s.zeta(k).norm();
         }
-        for i in 0..INPUTS {
-            acc += (self.d[o][i] * inputs.u[i]).abs() + (self.d1[o][i] * inputs.u_dot[i]).abs();
+        for i in 0..self.inputs {
+            acc += (self.d[(o, i)] * u[i]).abs() + (self.d1[(o, i)] * u_dot[i]).abs();
         }
         acc
     }
 
-    /// Every output row of the forced part at once (the mode loop outside, the outputs inside:
-    /// independent sums the compiler vectorises).
-    pub fn outputs_into(&self, s: &ForcedState, inputs: &Inputs, y: &mut [f64; OUTPUTS]) {
+    /// Every output row of the forced part at once into `y` (of [`ForcedModel::outputs`]
+    /// entries; the mode loop outside, the outputs inside: independent sums the compiler
+    /// vectorises).
+    pub fn outputs_into<U: InputVector>(&self, s: &ForcedState, inputs: &Inputs<U>, y: &mut [f64]) {
         kernels::outputs(
             &self.hot,
             &s.zr[..s.n],
             &s.zi[..s.n],
-            &inputs.u,
-            &inputs.u_dot,
+            inputs.u.as_ref(),
+            inputs.u_dot.as_ref(),
             y,
         );
     }
 
     /// d^n y_o / dt^n for n = 1, 2 (inputs linear in time: u'' = 0).
-    pub fn output_derivative(&self, s: &ForcedState, inputs: &Inputs, o: usize, order: u32) -> f64 {
+    pub fn output_derivative<U: InputVector>(
+        &self,
+        s: &ForcedState,
+        inputs: &Inputs<U>,
+        o: usize,
+        order: u32,
+    ) -> f64 {
+        let (u, u_dot) = (inputs.u.as_ref(), inputs.u_dot.as_ref());
         let row = &self.out[o];
         let mut acc = 0.0;
         for k in 0..self.lambda.len() {
-            let b = &self.beta[k];
-            let bu: C64 = (0..INPUTS).map(|i| b[i] * inputs.u[i]).sum();
-            let mut dz = self.lambda[k] * s.zeta(k) + bu;
+            let mut dz = self.lambda[k] * s.zeta(k) + self.drive(k, u);
             if order >= 2 {
-                let bu1: C64 = (0..INPUTS).map(|i| b[i] * inputs.u_dot[i]).sum();
-                dz = self.lambda[k] * dz + bu1;
+                dz = self.lambda[k] * dz + self.drive(k, u_dot);
             }
             acc += row[k].re * dz.re - row[k].im * dz.im;
         }
         if order == 1 {
-            for i in 0..INPUTS {
-                acc += self.d[o][i] * inputs.u_dot[i];
+            for i in 0..self.inputs {
+                acc += self.d[(o, i)] * u_dot[i];
             }
         }
         acc
@@ -519,11 +564,12 @@ impl ForcedModel {
 
     /// The transfer of the modal model at s, for checking the diagonalisation.
     pub fn transfer(&self, s: C64, o: usize, i: usize) -> C64 {
-        let mut h = C64::new(self.d[o][i], 0.0) + s * self.d1[o][i];
+        let mut h = C64::new(self.d[(o, i)], 0.0) + s * self.d1[(o, i)];
         for k in 0..self.lambda.len() {
-            let t = self.out[o][k] * self.beta[k][i] / (self.weight[k] * (s - self.lambda[k]));
+            let b = self.beta[k * self.inputs + i];
+            let t = self.out[o][k] * b / (self.weight[k] * (s - self.lambda[k]));
             if self.lambda[k].im != 0.0 {
-                let t2 = (self.out[o][k] * self.beta[k][i]).conj()
+                let t2 = (self.out[o][k] * b).conj()
                     / (self.weight[k] * (s - self.lambda[k].conj()));
                 h += t + t2;
             } else {
@@ -629,10 +675,8 @@ mod tests {
         m.step(&mut s, &mut inputs, h);
         for k in 0..m.modes() {
             let z = m.lambda[k] * h;
-            let bu: C64 = (0..INPUTS).map(|i| m.beta[k][i] * before_inputs.u[i]).sum();
-            let bud: C64 = (0..INPUTS)
-                .map(|i| m.beta[k][i] * before_inputs.u_dot[i])
-                .sum();
+            let bu = m.drive(k, &before_inputs.u);
+            let bud = m.drive(k, &before_inputs.u_dot);
             let want = z.exp() * before.zeta(k) + h * phi1(z) * bu + h * h * phi2(z) * bud;
             let scale = before.zeta(k).norm() + (h * bu).norm() + (h * h * bud).norm();
             assert!((s.zeta(k) - want).norm() <= 1e-14 * scale, "mode {k}");
