@@ -14,12 +14,17 @@
 //! - **Outputs**: every channel of the free response ([`Train::channels`]): `x`, each degree of
 //!   freedom with `_dot` and `_ddot`, each element's force, each wheel's `contactN.x`,
 //!   `contactN.rail_z`, `contactN.F` and `contactN.lost`, N from the front of the train.
-//! - **Stepping**: exact (the modal amplitudes advanced by e^{w h} in double-double).
+//! - **Inputs** (a configuration of one vehicle; docs/vehicles.md says why trains have none
+//!   yet): the rail irregularity under each wheel `irregularityN.r`, an actuator force in each
+//!   element `<element>.Fa`, a force `<body>.F` and, with a pitch, a moment `<body>.M` on each
+//!   body; held over a step or linear (fmi2SetRealInputDerivatives, order 1), as
+//!   TrackVehicle.fmu's. Set in Initialization Mode they are there from the release (no
+//!   impulse of the contact dampers).
+//! - **Stepping**: exact (the modal amplitudes advanced by e^{w h} in double-double, the
+//!   forced response's modes by e^{lambda h} and the phi functions of a linear input).
 //!
 //! The structure (which bodies, wheelsets and elements, who hangs from whom, the order of the
 //! wheels) is fixed by the configuration; a position that reorders the wheels is refused.
-//! Inputs (irregularities, actuator forces) need the general forced response, which is not
-//! there yet: this FMU has none (docs/vehicles.md).
 
 #![forbid(unsafe_code)]
 
@@ -35,8 +40,12 @@ use trackvehicle_fmi2::fmu::{
     ScalarType, Status, Table, Value, Variability, Variable,
 };
 use trackvehicle_model::config::{NamedField, TrainConfig};
+use trackvehicle_model::forced::continuum::FitSettings;
+use trackvehicle_model::forced::stepper::{ForcedState, Inputs};
 use trackvehicle_model::response::RawModalState;
-use trackvehicle_model::train::{Train, TrainChannel, TrainResponse, TrainState};
+use trackvehicle_model::train::{
+    Train, TrainChannel, TrainForced, TrainInput, TrainResponse, TrainState,
+};
 use trackvehicle_model::{ModelError, Params};
 
 /// The largest initial offset of a displacement [m] or a pitch [rad] from static equilibrium,
@@ -63,6 +72,8 @@ pub enum Access {
     Channel(usize),
     /// Whether wheel `j`'s contact force is negative.
     Lost(usize),
+    /// Input `i` of [`Definition::inputs`].
+    Input(usize),
 }
 
 /// What one configuration defines: its structure, its default values and its table. Interned:
@@ -74,8 +85,10 @@ pub struct Definition {
     /// The train assembled from the shipped values (names of dofs, wheels, channels).
     pub train: Train,
     pub channels: Vec<(TrainChannel, String)>,
+    /// The inputs with their names and units (none for a train of several vehicles).
+    pub inputs: Vec<(TrainInput, String, &'static str)>,
     /// The setups solved last by any instance of this definition (most recent first).
-    solved: Mutex<Vec<(Setup, std::sync::Arc<TrainResponse>)>>,
+    solved: Mutex<Vec<(Setup, std::sync::Arc<Models>)>>,
     /// The channel of each wheel's contact force.
     contact_force: Vec<usize>,
     table: Table<Access>,
@@ -114,7 +127,12 @@ impl Definition {
         let train = Train::new(&config);
         let fields = config.fields();
         let channels = train.channels();
-        let rows = rows(&train, &fields, &channels);
+        let inputs = if has_inputs(&config) {
+            train.inputs()
+        } else {
+            Vec::new()
+        };
+        let rows = rows(&train, &fields, &channels, &inputs);
         let contact_force = (0..train.wheels.len())
             .map(|wheel| {
                 channels
@@ -130,9 +148,19 @@ impl Definition {
             fields,
             train,
             channels,
+            inputs,
             table: Table::new(rows),
         }
     }
+}
+
+/// Whether a configuration gets inputs: one vehicle. A train's forced response couples every
+/// wheel through the rail (at 500 Hz a wave loses only a tenth of its amplitude over 30 m), so
+/// one fit with common poles holds every wheel pair's receptance: for the four-coach train 16
+/// wheels x 120 poles, about 2000 states whose modal form no longer holds (an eigenvalue
+/// condition of 6.6e9, measured; docs/vehicles.md).
+fn has_inputs(config: &TrainConfig) -> bool {
+    config.vehicles.len() == 1
 }
 
 /// The unit of a degree of freedom's channel of `order` (a pitch's in rad).
@@ -185,6 +213,7 @@ fn rows(
     train: &Train,
     fields: &[NamedField],
     channels: &[(TrainChannel, String)],
+    inputs: &[(TrainInput, String, &'static str)],
 ) -> Vec<Variable<Access>> {
     let names = Params::names();
     let defaults = Params::default();
@@ -260,6 +289,20 @@ fn rows(
         initial: every,
         step: Dependencies::NONE,
     });
+    let input_names: Vec<&'static str> = inputs.iter().map(|i| leak(i.1.clone())).collect();
+    let feed = (!inputs.is_empty()).then(|| train.feedthrough());
+    // The inputs that reach channel c directly, from `pattern` (step or initial) of `feed`.
+    let fed = |c: usize, initial: bool| -> Vec<&'static str> {
+        let Some(f) = &feed else { return Vec::new() };
+        let pattern = if initial { &f.initial } else { &f.step };
+        (0..f.inputs)
+            .filter(|&i| pattern[c * f.inputs + i])
+            .map(|i| input_names[i])
+            .collect()
+    };
+    let leak_names = |names: Vec<&'static str>| -> &'static [&'static str] {
+        Box::leak(names.into_boxed_slice())
+    };
     for (c, (channel, name)) in channels.iter().enumerate() {
         let (unit, description) = describe(train, *channel);
         // At t = 0, x is 0 and a contact's position its wheel's place in the train; every
@@ -282,7 +325,11 @@ fn rows(
                     kind: None,
                 }
             }
-            _ => every,
+            // Every parameter, and the inputs present at the release that reach it at once.
+            _ => Dependencies {
+                names: leak_names(fed(c, true)),
+                ..every
+            },
         };
         rows.push(Variable {
             name: leak(name.clone()),
@@ -295,10 +342,18 @@ fn rows(
             access: Access::Channel(c),
             group: None,
             initial,
-            step: Dependencies::NONE,
+            step: Dependencies {
+                groups: &[],
+                names: leak_names(fed(c, false)),
+                kind: None,
+            },
         });
     }
     for j in 0..train.wheels.len() {
+        let force = channels
+            .iter()
+            .position(|c| c.0 == TrainChannel::ContactF { wheel: j })
+            .expect("every wheel has its contact force");
         rows.push(Variable {
             name: leak(format!("contact{}.lost", j + 1)),
             description: leak(format!(
@@ -312,7 +367,47 @@ fn rows(
             display_unit: None,
             access: Access::Lost(j),
             group: None,
-            initial: every,
+            initial: Dependencies {
+                names: leak_names(fed(force, true)),
+                ..every
+            },
+            step: Dependencies {
+                groups: &[],
+                names: leak_names(fed(force, false)),
+                kind: None,
+            },
+        });
+    }
+    for (i, (input, name, unit)) in inputs.iter().enumerate() {
+        let what = match *input {
+            TrainInput::Irregularity { wheel } => format!(
+                "rail-surface irregularity under {} (wheel {} from the front), positive down (a dip): the contact force is s_H (Z - rail - r) + k_H d/dt(...)",
+                train.wheels[wheel],
+                wheel + 1
+            ),
+            TrainInput::Actuator { .. } => format!(
+                "actuator force in {}, positive compressing it (acting on both ends, as its spring)",
+                name.trim_end_matches(".Fa")
+            ),
+            TrainInput::Load { dof } if unit == &"N.m" => {
+                format!("pitch moment on {}, positive in the sense of its pitch", train.dofs[dof])
+            }
+            TrainInput::Load { dof } => format!(
+                "vertical force on {} at its mass centre, positive down",
+                train.dofs[dof]
+            ),
+        };
+        rows.push(Variable {
+            name: input_names[i],
+            description: leak(what),
+            causality: Causality::Input,
+            variability: Variability::Continuous,
+            ty: ScalarType::Real,
+            unit: Some(unit),
+            display_unit: display(unit),
+            access: Access::Input(i),
+            group: None,
+            initial: Dependencies::NONE,
             step: Dependencies::NONE,
         });
     }
@@ -369,10 +464,17 @@ struct Setup {
     offsets: Vec<f64>,
 }
 
-/// A setup solved: its train and free response (shared with the definition's cache).
+/// What a setup solves to: the free response and, for a configuration with inputs, the
+/// forced response (or why it could not be formed: then the inputs must stay zero).
+pub struct Models {
+    pub response: TrainResponse,
+    pub forced: Result<TrainForced, String>,
+}
+
+/// A setup solved (shared with the definition's cache).
 struct Solved {
     setup: Setup,
-    response: std::sync::Arc<TrainResponse>,
+    models: std::sync::Arc<Models>,
 }
 
 /// How many solved setups a definition keeps for its instances: a master that instantiates one
@@ -395,12 +497,21 @@ pub struct ConfiguredVehicle {
     fresh: bool,
     /// contactN.lost at the last communication point (a new loss is logged once).
     lost: Vec<bool>,
+    /// The inputs and their rates at the state's time: their one owner (the forced state holds
+    /// amplitudes only; a step along the rates advances them).
+    inputs: Inputs<Vec<f64>>,
+    /// The forced response's state once initialised.
+    drive: Option<ForcedState>,
 }
 
-/// What an FMU state holds besides parameters: the modal state once initialised.
+/// What an FMU state holds besides parameters: the modal state once initialised, the inputs
+/// and their rates, the forced response's modal amplitudes (re, im).
 #[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub struct Saved {
     state: Option<RawModalState>,
+    inputs: Vec<f64>,
+    rates: Vec<f64>,
+    forced: Vec<[f64; 2]>,
 }
 
 impl ConfiguredVehicle {
@@ -426,6 +537,8 @@ impl ConfiguredVehicle {
             outputs: vec![0.0; def.channels.len()],
             fresh: false,
             lost: vec![false; def.train.wheels.len()],
+            inputs: Inputs::zeros(def.inputs.len()),
+            drive: None,
         }
     }
 
@@ -461,19 +574,19 @@ impl ConfiguredVehicle {
                     .map(|(_, r)| r.clone())
             };
             let solved = match kept {
-                Some(response) => Ok(response),
+                Some(models) => Ok(models),
                 None => self.solve_setup().map(std::sync::Arc::new),
             };
             match solved {
-                Ok(response) => {
+                Ok(models) => {
                     let mut cache = self.def.solved.lock().unwrap_or_else(|e| e.into_inner());
                     cache.retain(|(setup, _)| *setup != self.setup);
-                    cache.insert(0, (self.setup.clone(), response.clone()));
+                    cache.insert(0, (self.setup.clone(), models.clone()));
                     cache.truncate(SOLVED_KEPT);
                     drop(cache);
                     self.solved = Some(Solved {
                         setup: self.setup.clone(),
-                        response,
+                        models,
                     });
                 }
                 Err(e) => {
@@ -486,8 +599,10 @@ impl ConfiguredVehicle {
     }
 
     /// Checks the setup (the configuration's rules with the parameter's name, the track
-    /// parameters' documented ranges, the offsets' ranges, the wheels' order) and solves it.
-    fn solve_setup(&self) -> Result<TrainResponse, FmuError> {
+    /// parameters' documented ranges, the offsets' ranges, the wheels' order) and solves it:
+    /// the free response, and the forced one (on a second thread) for a configuration with
+    /// inputs.
+    fn solve_setup(&self) -> Result<Models, FmuError> {
         let s = &self.setup;
         s.config.validate().map_err(|e| {
             let field = self
@@ -536,7 +651,33 @@ impl ConfiguredVehicle {
                 self.def.train.wheels.join(", ")
             )));
         }
-        let response = TrainResponse::new(&train, &s.params, &s.offsets).map_err(model_error)?;
+        let forced_response = || -> Result<TrainForced, String> {
+            if self.def.inputs.is_empty() {
+                return Err("this configuration has no inputs".into());
+            }
+            // Formed accepting growing modes, checked against the exact spectrum below.
+            TrainForced::new(&train, &s.params, true, &FitSettings::default())
+                .map_err(|e| e.to_string())
+        };
+        let (response, forced) = std::thread::scope(|scope| {
+            let worker = std::thread::Builder::new()
+                .name("trackvehicle-forced".into())
+                .spawn_scoped(scope, forced_response);
+            let response = TrainResponse::new(&train, &s.params, &s.offsets);
+            let forced = match worker {
+                Ok(handle) => handle
+                    .join()
+                    .unwrap_or_else(|_| Err("the forced response's solver panicked".into())),
+                Err(_) => forced_response(),
+            };
+            (response, forced)
+        });
+        let response = response.map_err(model_error)?;
+        let stable = response.spectrum.modes.iter().all(|m| m.w.re <= 0.0);
+        let forced = forced.and_then(|f| match f.model.growing_mode() {
+            Some(w) if stable => Err(ModelError::UnstableRealization { w }.to_string()),
+            _ => Ok(f),
+        });
         let mut out = vec![0.0; self.def.channels.len()];
         response.outputs_into(&response.state_at(0.0), &mut out);
         if let Some(c) = out.iter().position(|x| !x.is_finite()) {
@@ -546,22 +687,51 @@ impl ConfiguredVehicle {
                 self.def.channels[c].1
             )));
         }
-        Ok(response)
+        Ok(Models { response, forced })
     }
 
-    /// Every channel at the current time (at t = 0 before initialisation ends).
+    /// Every channel at the current time (at t = 0 before initialisation ends): the free
+    /// response plus the forced part.
     fn current_outputs(&mut self) -> Result<&[f64], FmuError> {
         if !self.fresh {
             self.solve()?;
-            let response = &self.solved.as_ref().expect("solved").response;
+            let models = &self.solved.as_ref().expect("solved").models;
+            let response = &models.response;
             match &self.state {
                 Some(state) => response.outputs_into(state, &mut self.outputs),
                 None => response.outputs_into(&response.state_at(0.0), &mut self.outputs),
+            }
+            if let Ok(f) = &models.forced {
+                let mut y = vec![0.0; f.model.outputs()];
+                match (&self.state, &self.drive) {
+                    (Some(_), Some(d)) if !d.is_quiet(&self.inputs) => {
+                        f.model.outputs_into(d, &self.inputs, &mut y)
+                    }
+                    // Before the release: the state at rest with the inputs present.
+                    (None, _) => f.model.at_rest_into(&self.inputs, &mut y),
+                    _ => {}
+                }
+                for (o, yo) in self.outputs.iter_mut().zip(&y) {
+                    *o += yo;
+                }
             }
             self.fresh = self.state.is_some();
         }
         Ok(&self.outputs)
     }
+
+    /// Input `i`'s value (or rate) `x` within its range, or the message that says it is not.
+    fn check_input(&self, i: usize, x: f64, rate: bool) -> Result<(), String> {
+        let (input, name, _) = &self.def.inputs[i];
+        self.def.train.check_input(*input, name, x, rate)
+    }
+}
+
+/// The forced state at the release with the inputs `inputs` there from the start: the
+/// physical state at rest (the rail in its static bowl, the vehicle in equilibrium, since the
+/// free response carries the offsets), so an irregularity present at t = 0 is no impulse.
+fn release_drive(f: &TrainForced, inputs: &Inputs<Vec<f64>>) -> ForcedState {
+    f.release(&inputs.u)
 }
 
 impl ConfiguredVehicle {
@@ -621,7 +791,7 @@ impl FmuModel for ConfiguredVehicle {
         ],
         default_experiment: (0.0, 2.0, 1e-3),
         units: UNITS,
-        can_interpolate_inputs: false,
+        can_interpolate_inputs: true,
         max_output_derivative_order: 2,
         provides_directional_derivative: false,
         state_magic: b"TVTRAIN1",
@@ -672,8 +842,14 @@ impl FmuModel for ConfiguredVehicle {
     }
 
     fn exit_initialization(&mut self, log: &dyn LogSink) -> Result<Status, FmuError> {
-        let solved = self.solve()?;
+        let models = self.solve()?.models.clone();
+        let solved = &models;
         let state = solved.response.state_at(0.0);
+        let drive = solved
+            .forced
+            .as_ref()
+            .ok()
+            .map(|f| release_drive(f, &self.inputs));
         let spectrum = &solved.response.spectrum;
         let growing: Vec<String> = spectrum
             .modes
@@ -683,6 +859,7 @@ impl FmuModel for ConfiguredVehicle {
             .collect();
         let critical = spectrum.critical_velocity;
         self.state = Some(state);
+        self.drive = drive;
         self.fresh = false;
         self.lost.iter_mut().for_each(|l| *l = false);
         let mut status = self.watch_contacts(log)?;
@@ -707,14 +884,52 @@ impl FmuModel for ConfiguredVehicle {
     }
 
     fn do_step(&mut self, h: f64, log: &dyn LogSink) -> Result<Status, FmuError> {
+        let step_failed = |e: ModelError| match e {
+            ModelError::Overflow { .. } | ModelError::ForcedOverflow { .. } => {
+                FmuError::StepFailed(e.to_string())
+            }
+            e => model_error(e),
+        };
+        // A ramp must end within the input's range.
+        for i in 0..self.inputs.u.len() {
+            let rate = self.inputs.u_dot[i];
+            if rate != 0.0 {
+                self.check_input(i, self.inputs.u[i] + h * rate, false)
+                    .map_err(|what| FmuError::InvalidArgument {
+                        function: "fmi2DoStep",
+                        what: format!("the input's ramp would end at {what}"),
+                        allowed: "a step within which every ramp stays in its input's range".into(),
+                    })?;
+            }
+        }
+        let solved = self
+            .solved
+            .as_ref()
+            .ok_or_else(|| FmuError::Model("not initialised".into()))?;
         let state = self
             .state
             .as_mut()
             .ok_or_else(|| FmuError::Model("not initialised".into()))?;
-        state.step(h).map_err(|e| match e {
-            ModelError::Overflow { .. } => FmuError::StepFailed(e.to_string()),
-            e => model_error(e),
-        })?;
+        // Atomic: both parts are checked (and their factors formed) before either moves, so a
+        // step that cannot be completed leaves the state as it was.
+        state.check_step(h).map_err(step_failed)?;
+        let inputs = &mut self.inputs;
+        match (&solved.models.forced, self.drive.as_mut()) {
+            (Ok(f), Some(d)) if !d.is_quiet(inputs) => {
+                f.model.check_step(d, inputs, h).map_err(step_failed)?;
+                f.model.step(d, inputs, h);
+            }
+            (Ok(_), Some(_)) => {}
+            (forced, _) if !inputs.is_zero() => {
+                let why = forced.as_ref().err().cloned().unwrap_or_default();
+                return Err(FmuError::Model(format!(
+                    "fmi2DoStep: the inputs are not zero but the forced response is not available: {why}"
+                )));
+            }
+            _ => {}
+        }
+        // (Checked above: it cannot fail now.)
+        state.step(h).map_err(step_failed)?;
         self.fresh = false;
         self.watch_contacts(log)
     }
@@ -730,8 +945,9 @@ impl FmuModel for ConfiguredVehicle {
                 Access::Track(k) => self.setup.params.value(k).0,
                 Access::Field(i) => self.def.fields[i].field.get(&self.setup.config),
                 Access::Initial(i) => self.setup.offsets[i],
-                Access::VCritical => self.solve()?.response.spectrum.critical_velocity,
+                Access::VCritical => self.solve()?.models.response.spectrum.critical_velocity,
                 Access::Channel(c) => self.current_outputs()?[c],
+                Access::Input(i) => self.inputs.u[i],
                 Access::ModesCount | Access::Lost(_) => return Err(wrong_type()),
             };
         }
@@ -746,7 +962,7 @@ impl FmuModel for ConfiguredVehicle {
     ) -> Result<(), FmuError> {
         for (o, a) in out.iter_mut().zip(rows) {
             match a {
-                Access::ModesCount => *o = self.solve()?.response.spectrum.count as i32,
+                Access::ModesCount => *o = self.solve()?.models.response.spectrum.count as i32,
                 _ => return Err(wrong_type()),
             }
         }
@@ -789,15 +1005,76 @@ impl FmuModel for ConfiguredVehicle {
         }
     }
 
+    /// Inputs within their ranges (TrackVehicle's for inputs of the same kind), refused at the
+    /// set with the range.
+    fn check(&self, row: &Access, value: Value) -> Result<(), FmuError> {
+        if let (Access::Input(i), Value::Real(x)) = (row, value) {
+            self.check_input(*i, x, false)
+                .map_err(|what| FmuError::InvalidArgument {
+                    function: "fmi2SetReal",
+                    what,
+                    allowed: "the input's range (docs/vehicles.md)".into(),
+                })?;
+        }
+        Ok(())
+    }
+
     fn set(&mut self, row: &Access, value: Value) {
         let Value::Real(x) = value else { return };
         match *row {
             Access::Track(k) => self.setup.params = self.setup.params.with_value(k, x),
             Access::Field(i) => self.def.fields[i].field.set(&mut self.setup.config, x),
             Access::Initial(i) => self.setup.offsets[i] = x,
+            // Before the release it changes the release (built with it at
+            // fmi2ExitInitializationMode); after, it acts from the state's time on.
+            Access::Input(i) => self.inputs.u[i] = x,
             _ => {}
         }
         self.fresh = false;
+    }
+
+    /// First derivatives only: an input is linear over the step, u(t) = u + u' (t - t_set);
+    /// the rate stays in effect until set again (and carries the value on between steps).
+    fn set_input_derivatives(
+        &mut self,
+        rows: &[Access],
+        orders: &[i32],
+        values: &[f64],
+    ) -> Result<(), FmuError> {
+        for (k, (row, order)) in rows.iter().zip(orders).enumerate() {
+            if !matches!(row, Access::Input(_)) {
+                return Err(FmuError::InvalidArgument {
+                    function: "fmi2SetRealInputDerivatives",
+                    what: format!("value reference {k} of the call is not an input"),
+                    allowed: "the inputs (irregularityN.r, <element>.Fa, <body>.F, <body>.M)"
+                        .into(),
+                });
+            }
+            if *order != 1 {
+                return Err(FmuError::InvalidArgument {
+                    function: "fmi2SetRealInputDerivatives",
+                    what: format!("order {order}"),
+                    allowed: "order 1 (inputs linear over a step)".into(),
+                });
+            }
+        }
+        for (row, x) in rows.iter().zip(values) {
+            if let Access::Input(i) = row {
+                self.check_input(*i, *x, true)
+                    .map_err(|what| FmuError::InvalidArgument {
+                        function: "fmi2SetRealInputDerivatives",
+                        what,
+                        allowed: "the input rate's range (docs/vehicles.md)".into(),
+                    })?;
+            }
+        }
+        for (row, x) in rows.iter().zip(values) {
+            if let Access::Input(i) = row {
+                self.inputs.u_dot[*i] = *x;
+            }
+        }
+        self.fresh = false;
+        Ok(())
     }
 
     /// d^n y / dt^n, n = 1 or 2, of outputs (exact: each mode carries w^n).
@@ -813,7 +1090,8 @@ impl FmuModel for ConfiguredVehicle {
             Self::INFO.max_output_derivative_order,
         )?;
         self.solve()?;
-        let response = &self.solved.as_ref().expect("solved").response;
+        let models = &self.solved.as_ref().expect("solved").models;
+        let response = &models.response;
         let initial;
         let state = match &self.state {
             Some(s) => s,
@@ -822,9 +1100,26 @@ impl FmuModel for ConfiguredVehicle {
                 &initial
             }
         };
+        let forced = models.forced.as_ref().ok();
+        let release;
+        let drive = match (forced, &self.drive) {
+            (Some(_), Some(d)) if self.state.is_some() => Some(d),
+            (Some(f), _) => {
+                release = release_drive(f, &self.inputs);
+                Some(&release)
+            }
+            _ => None,
+        };
         for ((o, row), order) in out.iter_mut().zip(rows).zip(orders) {
             *o = match row {
-                Access::Channel(c) => response.output_derivative(state, *c, *order as u32),
+                Access::Channel(c) => {
+                    let n = *order as u32;
+                    let forced_part = match (forced, drive) {
+                        (Some(f), Some(d)) => f.model.output_derivative(d, &self.inputs, *c, n),
+                        _ => 0.0,
+                    };
+                    response.output_derivative(state, *c, n) + forced_part
+                }
                 _ => {
                     return Err(FmuError::InvalidArgument {
                         function: "fmi2GetRealOutputDerivatives",
@@ -840,6 +1135,18 @@ impl FmuModel for ConfiguredVehicle {
     fn save(&self, _state: FmiState) -> Saved {
         Saved {
             state: self.state.as_ref().map(|s| s.to_raw()),
+            inputs: self.inputs.u.clone(),
+            rates: self.inputs.u_dot.clone(),
+            forced: self
+                .drive
+                .as_ref()
+                .filter(|_| self.state.is_some())
+                .map(|d| {
+                    (0..d.modes())
+                        .map(|k| [d.zeta(k).re, d.zeta(k).im])
+                        .collect()
+                })
+                .unwrap_or_default(),
         }
     }
 
@@ -851,41 +1158,93 @@ impl FmuModel for ConfiguredVehicle {
                 if initialised { "needs" } else { "has no" }
             ));
         }
+        if saved.inputs.len() != saved.rates.len() {
+            return Err("the inputs and their rates differ in number".into());
+        }
+        let finite = |x: &f64| x.is_finite();
+        if !saved.inputs.iter().chain(&saved.rates).all(finite) {
+            return Err("an input or input rate is not finite".into());
+        }
+        if !saved.forced.iter().flatten().all(finite) {
+            return Err("a forced-response amplitude is not finite".into());
+        }
         Ok(())
     }
 
     fn restore(&mut self, _state: FmiState, saved: &Saved) -> Result<(), FmuError> {
-        self.fresh = false;
-        match &saved.state {
-            None => {
-                self.state = None;
-                Ok(())
-            }
-            Some(raw) => {
-                let def = self.def;
-                let response = &self.solve()?.response;
-                let restored = response.restore(raw).ok_or_else(|| {
-                    FmuError::Model("the FMU state does not fit this configuration's modes".into())
+        // Every check before anything is taken over: a refused state leaves the instance as
+        // it was.
+        let n_inputs = self.def.inputs.len();
+        if saved.inputs.len() != n_inputs {
+            return Err(FmuError::Model(format!(
+                "the FMU state has {} inputs, this configuration {n_inputs}",
+                saved.inputs.len()
+            )));
+        }
+        for i in 0..n_inputs {
+            self.check_input(i, saved.inputs[i], false)
+                .and_then(|_| self.check_input(i, saved.rates[i], true))
+                .map_err(|what| {
+                    FmuError::Model(format!("the FMU state's input is out of range: {what}"))
                 })?;
-                // No instance reaches a state whose outputs are not finite (a forged one).
-                let mut out = vec![0.0; def.channels.len()];
-                response.outputs_into(&restored, &mut out);
-                if out.iter().any(|x| !x.is_finite()) {
-                    return Err(FmuError::Model(
-                        "the FMU state's outputs are not finite: no instance has such a state"
-                            .into(),
-                    ));
-                }
-                self.state = Some(restored);
-                // contactN.lost as the restored state has it (a loss already there is not
-                // reported again).
-                let def = self.def;
-                let out = self.current_outputs()?;
-                let lost = def.contact_force.iter().map(|&c| out[c] < 0.0).collect();
-                self.lost = lost;
-                Ok(())
+        }
+        let inputs = Inputs {
+            u: saved.inputs.clone(),
+            u_dot: saved.rates.clone(),
+        };
+        let Some(raw) = &saved.state else {
+            self.fresh = false;
+            self.state = None;
+            self.drive = None;
+            self.inputs = inputs;
+            return Ok(());
+        };
+        let def = self.def;
+        let models = self.solve()?.models.clone();
+        let response = &models.response;
+        let restored = response.restore(raw).ok_or_else(|| {
+            FmuError::Model("the FMU state does not fit this configuration's modes".into())
+        })?;
+        let drive = match &models.forced {
+            Ok(f) => Some(f.state_from_parts(&saved.forced).ok_or_else(|| {
+                FmuError::Model(format!(
+                    "the FMU state has {} forced-response modes, this setup {}",
+                    saved.forced.len(),
+                    f.model.modes()
+                ))
+            })?),
+            Err(_) if saved.forced.is_empty() => None,
+            Err(why) => {
+                return Err(FmuError::Model(format!(
+                    "the FMU state has forced-response modes, but this setup's forced response is not available: {why}"
+                )))
+            }
+        };
+        // No instance reaches a state whose outputs are not finite (a forged one).
+        let mut out = vec![0.0; def.channels.len()];
+        response.outputs_into(&restored, &mut out);
+        if let (Ok(f), Some(d)) = (&models.forced, &drive) {
+            let mut y = vec![0.0; f.model.outputs()];
+            f.model.outputs_into(d, &inputs, &mut y);
+            for (o, yo) in out.iter_mut().zip(&y) {
+                *o += yo;
             }
         }
+        if out.iter().any(|x| !x.is_finite()) {
+            return Err(FmuError::Model(
+                "the FMU state's outputs are not finite: no instance has such a state".into(),
+            ));
+        }
+        self.state = Some(restored);
+        self.drive = drive;
+        self.inputs = inputs;
+        self.fresh = false;
+        // contactN.lost as the restored state has it (a loss already there is not reported
+        // again).
+        let out = self.current_outputs()?;
+        let lost = def.contact_force.iter().map(|&c| out[c] < 0.0).collect();
+        self.lost = lost;
+        Ok(())
     }
 }
 
@@ -1089,7 +1448,7 @@ mod refusals {
         let mut b = ConfiguredVehicle::from_text(text).expect("valid");
         a.exit_initialization(&Quiet).expect("solved");
         b.exit_initialization(&Quiet).expect("solved");
-        let response = |m: &ConfiguredVehicle| m.solved.as_ref().expect("solved").response.clone();
+        let response = |m: &ConfiguredVehicle| m.solved.as_ref().expect("solved").models.clone();
         assert!(std::sync::Arc::ptr_eq(&response(&a), &response(&b)));
         let mut c = b.reset();
         set(&mut c, "v", 20.0);
@@ -1201,3 +1560,6 @@ mod refusals {
         assert_eq!(m.save(FmiState::StepComplete), good);
     }
 }
+
+#[cfg(test)]
+mod inputs;

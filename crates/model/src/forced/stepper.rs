@@ -89,7 +89,11 @@ impl<U: AsRef<[f64]> + AsMut<[f64]>> InputVector for U {}
 impl<U: InputVector> Inputs<U> {
     /// Every value and rate zero.
     pub fn is_zero(&self) -> bool {
-        self.u.as_ref().iter().chain(self.u_dot.as_ref()).all(|x| *x == 0.0)
+        self.u
+            .as_ref()
+            .iter()
+            .chain(self.u_dot.as_ref())
+            .all(|x| *x == 0.0)
     }
 
     /// The values after a step of h along the rates.
@@ -301,7 +305,12 @@ impl ForcedModel {
             })
             .collect();
         let beta: Vec<C64> = (0..m * inputs)
-            .map(|j| C64::new(beta_re[(j / inputs, j % inputs)], beta_im[(j / inputs, j % inputs)]))
+            .map(|j| {
+                C64::new(
+                    beta_re[(j / inputs, j % inputs)],
+                    beta_im[(j / inputs, j % inputs)],
+                )
+            })
             .collect();
         let padded = m.div_ceil(LANES) * LANES;
         let stride = inputs.max(1);
@@ -390,6 +399,18 @@ impl ForcedModel {
             s.set_zeta(k, *z);
         }
         s
+    }
+
+    /// The outputs at a physical state at rest with inputs `inputs` (the release with them
+    /// present from the start): D_0 u + D_1 u', exactly (the modal form would give it only to
+    /// the rounding of projecting the state and summing it back).
+    pub fn at_rest_into<U: InputVector>(&self, inputs: &Inputs<U>, y: &mut [f64]) {
+        let (u, u_dot) = (inputs.u.as_ref(), inputs.u_dot.as_ref());
+        for (o, yo) in y.iter_mut().enumerate().take(self.outputs) {
+            *yo = (0..self.inputs)
+                .map(|i| self.d0[(o, i)] * u[i] + self.d1[(o, i)] * u_dot[i])
+                .sum();
+        }
     }
 
     /// Number of inputs.
@@ -562,6 +583,39 @@ impl ForcedModel {
         acc
     }
 
+    /// Every transfer of the modal model at s (outputs x inputs): [`ForcedModel::transfer`]
+    /// for all pairs, each mode's resolvent formed once.
+    pub fn transfer_matrix(&self, s: C64) -> DMatrix<C64> {
+        let (no, ni, m) = (self.outputs, self.inputs, self.lambda.len());
+        let mut h = DMatrix::from_fn(no, ni, |o, i| {
+            C64::new(self.d[(o, i)], 0.0) + s * self.d1[(o, i)]
+        });
+        // Mode k adds out_k beta_k^T / (w_k (s - lambda_k)) and, for a pair, its conjugate
+        // mode's conj(out_k beta_k^T) / (w_k (s - conj lambda_k)).
+        let mut left = DMatrix::<C64>::zeros(no, 2 * m);
+        let mut right = DMatrix::<C64>::zeros(2 * m, ni);
+        for k in 0..m {
+            let r = 1.0 / (self.weight[k] * (s - self.lambda[k]));
+            let pair = self.lambda[k].im != 0.0;
+            let rc = if pair {
+                1.0 / (self.weight[k] * (s - self.lambda[k].conj()))
+            } else {
+                C64::new(0.0, 0.0)
+            };
+            for o in 0..no {
+                left[(o, 2 * k)] = self.out[o][k] * r;
+                left[(o, 2 * k + 1)] = self.out[o][k].conj() * rc;
+            }
+            for i in 0..ni {
+                let b = self.beta[k * ni + i];
+                right[(2 * k, i)] = b;
+                right[(2 * k + 1, i)] = b.conj();
+            }
+        }
+        h += left * right;
+        h
+    }
+
     /// The transfer of the modal model at s, for checking the diagonalisation.
     pub fn transfer(&self, s: C64, o: usize, i: usize) -> C64 {
         let mut h = C64::new(self.d[(o, i)], 0.0) + s * self.d1[(o, i)];
@@ -569,8 +623,8 @@ impl ForcedModel {
             let b = self.beta[k * self.inputs + i];
             let t = self.out[o][k] * b / (self.weight[k] * (s - self.lambda[k]));
             if self.lambda[k].im != 0.0 {
-                let t2 = (self.out[o][k] * b).conj()
-                    / (self.weight[k] * (s - self.lambda[k].conj()));
+                let t2 =
+                    (self.out[o][k] * b).conj() / (self.weight[k] * (s - self.lambda[k].conj()));
                 h += t + t2;
             } else {
                 h += t;

@@ -91,7 +91,13 @@ impl Train {
 
     /// Whether `x` is within input `input`'s range (`rate`: its rate's), or the message that
     /// says it is not (the wagon's limits for inputs of the same kind).
-    pub fn check_input(&self, input: TrainInput, name: &str, x: f64, rate: bool) -> Result<(), String> {
+    pub fn check_input(
+        &self,
+        input: TrainInput,
+        name: &str,
+        x: f64,
+        rate: bool,
+    ) -> Result<(), String> {
         let like = input.like(self);
         let (limit, unit) = if rate {
             like.rate_limit()
@@ -194,7 +200,9 @@ impl Train {
         let x = a.lu().solve(&rhs).ok_or(ModelError::FitFailed {
             what: "the exact transfer (a singular system: s is a zero of the characteristic function)",
         })?;
-        let rows: Vec<Vec<f64>> = (0..self.elements.len()).map(|a| self.element_row(a)).collect();
+        let rows: Vec<Vec<f64>> = (0..self.elements.len())
+            .map(|a| self.element_row(a))
+            .collect();
         let mut h = DMatrix::<C64>::zeros(channels.len(), inputs.len());
         for (r, ch) in channels.iter().enumerate() {
             for c in 0..inputs.len() {
@@ -291,14 +299,10 @@ impl Train {
         let r_sel = DMatrix::from_fn(m, ni, |j, c| {
             f64::from(inputs[c] == TrainInput::Irregularity { wheel: j })
         });
-        let s_h = DMatrix::from_diagonal(&DVector::from_iterator(
-            m,
-            self.contact.iter().map(|c| c.0),
-        ));
-        let k_h = DMatrix::from_diagonal(&DVector::from_iterator(
-            m,
-            self.contact.iter().map(|c| c.1),
-        ));
+        let s_h =
+            DMatrix::from_diagonal(&DVector::from_iterator(m, self.contact.iter().map(|c| c.0)));
+        let k_h =
+            DMatrix::from_diagonal(&DVector::from_iterator(m, self.contact.iter().map(|c| c.1)));
         // Contact forces F = Fx x + Fu u + Fud u'.
         let kc = DMatrix::<f64>::identity(m, m) + &k_h * (&cb * &bb);
         let kc_inv = kc.try_inverse().unwrap_or_else(|| DMatrix::identity(m, m));
@@ -382,6 +386,49 @@ impl Train {
     }
 }
 
+/// Which inputs reach which channels directly (channels x inputs, row-major): `step`, the
+/// feed-through of the model that steps (D = C B_1 + D_0: what a jump of an input at a
+/// communication point does to the outputs at once, the contact dampers' impulse included)
+/// and `initial`, the physical feed-through D_0 (what an input present at the release does to
+/// the outputs at t = 0).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Feedthrough {
+    pub step: Vec<bool>,
+    pub initial: Vec<bool>,
+    pub inputs: usize,
+}
+
+impl Train {
+    /// The structure of [`Feedthrough`] for [`Train::channels`] and [`Train::inputs`], from the
+    /// realization on a beam of one pole (distinct coefficients per separation, so that no
+    /// entry vanishes by accident): an entry that is zero there is zero for every fit, since
+    /// the fit's poles and coefficients only scale the beam's blocks.
+    pub fn feedthrough(&self) -> Feedthrough {
+        use crate::forced::fit::{Pole, RationalFit};
+        let (etas, func) = self.separations();
+        let fit = RationalFit {
+            poles: vec![Pole::Real(-1.0)],
+            coefficients: (0..etas.len())
+                .map(|k| vec![1.0 + 0.37 * k as f64])
+                .collect(),
+        };
+        let inputs: Vec<TrainInput> = self.inputs().into_iter().map(|i| i.0).collect();
+        let channels: Vec<TrainChannel> = self.channels().into_iter().map(|c| c.0).collect();
+        let r = self.realization(&fit, &func, &channels, &inputs);
+        let pattern = |d: &DMatrix<f64>| {
+            (0..channels.len())
+                .flat_map(|o| (0..inputs.len()).map(move |i| (o, i)))
+                .map(|(o, i)| d[(o, i)] != 0.0)
+                .collect()
+        };
+        Feedthrough {
+            step: pattern(&r.d),
+            initial: pattern(&r.d0),
+            inputs: inputs.len(),
+        }
+    }
+}
+
 /// The forced-response model of a train: the fitted continuum, the state-space realization
 /// and its modal form, for the inputs of [`Train::inputs`] and the channels of
 /// [`Train::channels`].
@@ -404,6 +451,29 @@ pub struct TrainForced {
 pub const ACCEPTED_RATIO: f64 = 0.5;
 
 impl TrainForced {
+    /// The forced state at the release with inputs `u` present from the start: the physical
+    /// state at rest (rail in its static bowl, vehicle in equilibrium), so an irregularity there
+    /// at t = 0 is no impulse.
+    pub fn release(&self, u: &[f64]) -> crate::forced::stepper::ForcedState {
+        self.model
+            .from_physical(&DVector::zeros(self.realization.n), u)
+    }
+
+    /// The forced state with the modal amplitudes `parts` (re, im), if they are one per mode.
+    pub fn state_from_parts(
+        &self,
+        parts: &[[f64; 2]],
+    ) -> Option<crate::forced::stepper::ForcedState> {
+        let mut d = self.model.quiet();
+        if parts.len() != d.modes() {
+            return None;
+        }
+        for (k, [re, im]) in parts.iter().enumerate() {
+            d.set_zeta(k, C64::new(*re, *im));
+        }
+        Some(d)
+    }
+
     /// Fits, realises and diagonalises `train` on `p`'s track; every fit that meets its bound
     /// is then held to the exact transfers on 0.1 Hz to `set.f_spec` ([`Train::transfer`]) and
     /// the order raised until one passes. `accept_growing` when the exact spectrum has growing
@@ -433,15 +503,13 @@ impl TrainForced {
             .map(|s| train.transfer_on(&beam.factor(*s)?, *s, &channels, &inputs))
             .collect::<Result<_, _>>()?;
         let units: Vec<&str> = train.inputs().into_iter().map(|i| i.2).collect();
-        let output_units: Vec<(u8, u32)> = channels.iter().map(|c| train.channel_unit(*c)).collect();
+        let output_units: Vec<(u8, u32)> =
+            channels.iter().map(|c| train.channel_unit(*c)).collect();
         let first = etas.len();
         fit_receptances(&beam, &etas, &sample, first, set, |fit| {
             let realization = train.realization(&fit.fit, &func, &channels, &inputs);
             let model = ForcedModel::new(&realization, accept_growing).map_err(Refusal::Retry)?;
             let ratio = worst_ratio(&model, &grid, &exact, &units, &output_units);
-            if std::env::var("TV_DEBUG").is_ok() {
-                eprintln!("attempt {} order {} err {:.2e} ratio {ratio:.3} worst cond {:.1e}", fit.attempts, fit.fit.order(), fit.max_error, model.worst_condition.0);
-            }
             if ratio.is_nan() || ratio > ACCEPTED_RATIO {
                 return Err(Refusal::Retry(ModelError::FitFailed {
                     what: "the check of its transfer functions against the exact model",
@@ -484,6 +552,7 @@ pub fn worst_ratio<I: PartialEq, O: PartialEq>(
     let top = DMatrix::from_fn(rows, cols, |o, i| {
         exact.iter().map(|h| h[(o, i)].norm()).fold(0.0, f64::max)
     });
+    let fitted: Vec<DMatrix<C64>> = grid.iter().map(|s| model.transfer_matrix(*s)).collect();
     let mut worst = 0.0_f64;
     for o in 0..rows {
         for i in 0..cols {
@@ -499,14 +568,11 @@ pub fn worst_ratio<I: PartialEq, O: PartialEq>(
             if floor == 0.0 {
                 continue;
             }
-            for (s, h) in grid.iter().zip(exact) {
-                let e = (model.transfer(*s, o, i) - h[(o, i)]).norm();
+            for (f, h) in fitted.iter().zip(exact) {
+                let e = (f[(o, i)] - h[(o, i)]).norm();
                 let r = e / (1e-2 * h[(o, i)].norm()).max(floor);
                 if r.is_nan() {
                     return f64::NAN;
-                }
-                if std::env::var("TV_DEBUG").is_ok() && r > worst && r > 1.0 {
-                    eprintln!("  o {o} i {i} s {s} exact {} model {} top {:e} floor {floor:e}", h[(o, i)], model.transfer(*s, o, i), top[(o, i)]);
                 }
                 worst = worst.max(r);
             }

@@ -60,11 +60,16 @@ fn step_body<const FIXED: usize>(
     } else {
         (u, u_dot)
     };
-    let blocks = zr.chunks_exact_mut(LANES).zip(zi.chunks_exact_mut(LANES)).zip(
-        f.blocks
-            .iter()
-            .zip(t.beta_re.chunks_exact(stride).zip(t.beta_im.chunks_exact(stride))),
-    );
+    let blocks = zr
+        .chunks_exact_mut(LANES)
+        .zip(zi.chunks_exact_mut(LANES))
+        .zip(
+            f.blocks.iter().zip(
+                t.beta_re
+                    .chunks_exact(stride)
+                    .zip(t.beta_im.chunks_exact(stride)),
+            ),
+        );
     for ((zr, zi), (fb, (br, bi))) in blocks {
         let (mut nr, mut ni) = ([0.0; LANES], [0.0; LANES]);
         for j in 0..LANES {
