@@ -275,19 +275,19 @@ fn frf_writes_log_spaced_exact_and_model_columns() {
         ])
         .output()
         .unwrap();
-    assert_eq!(bad.status.code(), Some(2));
+    assert_eq!(bad.status.code(), Some(1));
     let err = String::from_utf8_lossy(&bad.stderr);
     assert!(
-        err.contains("invalid value 'nope'") && err.contains("actuator1.F"),
+        err.contains("--input nope: not an input") && err.contains("actuator1.F"),
         "{err}"
     );
 }
 
 /// `--config` (issue 10's interface): the paper's wagon from configs/wagon.json gives today's
 /// output to the byte, for modes, simulate and frf; the track and speed still come from
-/// --params; any other configuration simulates its free response; a vehicle given twice, an
-/// invalid configuration and the forced response of a configuration other than the wagon are
-/// refused with what to change.
+/// --params; any other configuration simulates its free response and gives its frequency
+/// responses under its own names; a vehicle given twice, an invalid configuration and an input
+/// the configuration does not have are refused with what to change.
 #[test]
 fn config_gives_the_wagon_and_the_free_response_of_others() {
     let repo = env!("CARGO_MANIFEST_DIR");
@@ -356,8 +356,8 @@ fn config_gives_the_wagon_and_the_free_response_of_others() {
             assert!(err.contains(n), "{args:?}: {err}");
         }
     };
-    // Other configurations: the free response (every channel of the configuration), but no
-    // forced response yet.
+    // Other configurations: the free response (every channel of the configuration) and the
+    // forced response under the configuration's names.
     let coach = format!("{repo}/configs/coach.json");
     assert!(
         run(&["simulate", "--config", &coach, "--t-end", "0.1", "--dt", "0.01", "--csv", &a,])
@@ -374,13 +374,43 @@ fn config_gives_the_wagon_and_the_free_response_of_others() {
     ] {
         assert!(header.split(',').any(|h| h == name), "{name} in {header}");
     }
+    let coach_frf = temp("coach-frf.csv", "");
+    let out = run(&[
+        "frf",
+        "--config",
+        &coach,
+        "--input",
+        "coach.bogie2.M",
+        "--output",
+        "contact1.F",
+        "--f-min",
+        "1",
+        "--f-max",
+        "100",
+        "--points",
+        "3",
+        "--model",
+        "--csv",
+        coach_frf.to_str().unwrap(),
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let text = std::fs::read_to_string(&coach_frf).unwrap();
+    assert_eq!(
+        text.lines().next(),
+        Some("f_hz,exact_re,exact_im,model_re,model_im")
+    );
+    assert_eq!(text.lines().count(), 4);
     refused(
         &[
             "frf",
             "--config",
             &coach,
             "--input",
-            "irregularity1.r",
+            "carbody.F",
             "--output",
             "contact1.F",
             "--f-min",
@@ -390,7 +420,7 @@ fn config_gives_the_wagon_and_the_free_response_of_others() {
             "--points",
             "3",
         ],
-        &["coach.json", "3 bodies and 4 wheelsets", "forced response"],
+        &["--input carbody.F", "coach.carbody.F", "irregularity4.r"],
     );
     let twice = temp("twice.json", r#"{"vehicle": {"m": 1e4}}"#);
     refused(

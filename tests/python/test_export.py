@@ -131,6 +131,64 @@ def test_the_exported_wagon_is_trackvehicle(tmp_path):
         assert np.max(np.abs(x - y)) <= 3e-11 * swing + 1e-13 * np.max(np.abs(x)), a
 
 
+def dip_signal(times, wheel_x, v=30.0, depth=1e-3, length=1.0, delay=0.1):
+    """The 1 mm x 1 m cosine dip under each wheel (train position X_j, front first), reached by
+    the front wheel `delay` s after the release: r_j(t) = dip(v t + X_j)."""
+    x0 = v * delay + max(wheel_x)
+    def under(x):
+        u = (x - x0) / length
+        return np.where((u >= 0) & (u <= 1), 0.5 * depth * (1 - np.cos(2 * np.pi * u)), 0.0)
+    return [under(v * times + x) for x in wheel_x]
+
+
+def test_the_exported_wagon_takes_trackvehicles_inputs(tmp_path):
+    """Both wagons over the dip, fed the same irregularity signals through fmpy's input: the
+    exported configuration's forced model (its own fit of the receptances, checked against the
+    general exact transfer) and TrackVehicle.fmu's (the paper's closed form, checked against the
+    finite-element solver) give the same contact forces and carbody acceleration, within 0.2 %
+    of their largest dynamic swing (two fits of one physics, each within 1 % of its transfers)."""
+    build_fmu()
+    wagon = tmp_path / "wagon.fmu"
+    run = subprocess.run([str(FMU_CLI), "export", str(REPO / "configs/wagon.json"), "-o",
+                          str(wagon)], capture_output=True, text=True)
+    assert run.returncode == 0, run.stderr
+    dt, t_end = 1e-4, 0.6
+    t = np.arange(0.0, t_end + dt / 2, dt)
+    r1, r2 = dip_signal(t, [4.5, -4.5])
+    signal = np.array(list(zip(t, r1, r2)),
+                      dtype=[("time", float), ("irregularity1.r", float),
+                             ("irregularity2.r", float)])
+    pairs = {"contact1.F": "contact1.F", "contact2.F": "contact2.F",
+             "carbody.z_ddot": "wagon.carbody.z_ddot", "wheelset2.Z": "wagon.wheelset2.Z"}
+    paper = simulate_fmu(str(FMU), stop_time=t_end, step_size=dt, output_interval=dt,
+                         output=list(pairs), input=signal)
+    general = simulate_fmu(str(wagon), stop_time=t_end, step_size=dt, output_interval=dt,
+                           output=list(pairs.values()), input=signal)
+    for a, b in pairs.items():
+        x, y = paper[a], general[b]
+        swing = np.max(np.abs(x - x[0]))
+        assert swing > 0, a
+        assert np.max(np.abs(x - y)) <= 1e-3 * swing, (a, np.max(np.abs(x - y)) / swing)
+
+
+def test_a_load_on_the_coach_carbody_shares_out_over_its_wheels(exported):
+    """A force held on the coach's carbody from the release: after 30 s each of the four contact
+    forces has grown by a quarter of it (the coach is statically determinate and symmetric), to
+    1e-6, and the forces still carry the weight plus the load."""
+    _, d, md = exported("coach")
+    s = Slave(d, md)
+    s.init({"coach.carbody.F": 2e4})
+    before = s.get([f"contact{k}.F" for k in range(1, 5)])
+    s.run([0.01] * 3000, [])
+    after = s.get([f"contact{k}.F" for k in range(1, 5)])
+    c = config("coach")
+    weight = sum(b["mass"] for v in c["vehicles"] for b in v["bodies"] + v["wheelsets"]) * 9.81
+    assert abs(sum(before) - weight) <= 1e-9 * weight
+    for a, b in zip(before, after):
+        assert abs((b - a) - 5e3) <= 1e-6 * 5e3, (a, b)
+    s.free()
+
+
 def test_the_four_coach_train_carries_its_weight_and_steps(exported):
     """The 16-wheel train: at rest its contact forces sum to its weight (the configuration's
     masses times g), every zero of the region is counted (at least its 80 vehicle modes), and

@@ -92,11 +92,13 @@ enum Command {
     Frf {
         #[command(flatten)]
         params: ParamsArg,
-        /// The input.
-        #[arg(long, value_parser = PossibleValuesParser::new(Input::ALL.map(Input::name)))]
+        /// The input (TrackVehicle.fmu's: irregularity1.r, ..., carbody.M; with --config, one of
+        /// the configuration's exported FMU: irregularityN.r, <element>.Fa, <body>.F, <body>.M).
+        #[arg(long)]
         input: String,
-        /// An output of the FMU (carbody.z_ddot, contact1.F, ..., rail.z_probe).
-        #[arg(long, value_parser = PossibleValuesParser::new(output_names()))]
+        /// An output of the FMU (carbody.z_ddot, contact1.F, ..., rail.z_probe; with --config,
+        /// one of the configuration's channels: coach.bogie1.z_ddot, contactN.F, ...).
+        #[arg(long)]
         output: String,
         /// Lowest frequency [Hz].
         #[arg(long = "f-min", value_name = "F", value_parser = positive)]
@@ -689,20 +691,40 @@ fn frf(
     probe_xi: f64,
     csv: Option<&str>,
 ) -> Result<(), Failure> {
+    if band.f_max < band.f_min {
+        return fail(format!(
+            "--f-max {} is below --f-min {}",
+            band.f_max, band.f_min
+        ));
+    }
+    if let Some(path) = arg.config.as_deref() {
+        let c = configuration(Some(path))?;
+        if c.wagon_params(&Params::default()).is_err() {
+            return frf_train(arg, &c, input_name, output_name, band, with_model, csv);
+        }
+    }
     let p = params(arg)?;
-    let input = Input::from_name(input_name).expect("one of the possible values");
+    let Some(input) = Input::from_name(input_name) else {
+        return fail(format!(
+            "--input {input_name}: not an input; possible: {}",
+            Input::ALL.map(Input::name).join(", ")
+        ));
+    };
     let row = match Channel::ALL.iter().find(|c| c.name() == output_name) {
         Some(c) => c.index(),
-        None => PROBE,
+        None if output_name == "rail.z_probe" => PROBE,
+        None => {
+            return fail(format!(
+                "--output {output_name}: not an output; possible: {}",
+                output_names().join(", ")
+            ))
+        }
     };
     let Band {
         f_min,
         f_max,
         points: n,
     } = band;
-    if f_max < f_min {
-        return fail(format!("--f-max {f_max} is below --f-min {f_min}"));
-    }
     let exact = ExactModel::new(&p, probe_xi);
     let model = if with_model {
         let growing = Spectrum::solve(&p)
@@ -735,7 +757,12 @@ fn frf(
         }
         text.push('\n');
     }
-    match csv {
+    write_text(csv, &text)
+}
+
+/// `text` into the file `path`, or on standard output.
+fn write_text(path: Option<&str>, text: &str) -> Result<(), Failure> {
+    match path {
         Some(path) => {
             std::fs::write(path, text).or_else(|e| fail(format!("cannot write {path}: {e}")))
         }
@@ -744,6 +771,80 @@ fn frf(
             Ok(())
         }
     }
+}
+
+/// `frf --config` for any configuration: the exact transfer of the train's equations with the
+/// Green's function (`Train::transfer`) and, with --model, the general forced model's
+/// (`TrainForced`), named as the configuration's exported FMU names them.
+fn frf_train(
+    arg: &ParamsArg,
+    c: &TrainConfig,
+    input_name: &str,
+    output_name: &str,
+    band: Band,
+    with_model: bool,
+    csv: Option<&str>,
+) -> Result<(), Failure> {
+    use trackvehicle::model::forced::continuum::FitSettings;
+    use trackvehicle::model::train::TrainForced;
+    let p = track_params(arg)?;
+    let train = Train::new(c);
+    let inputs = train.inputs();
+    let Some(col) = inputs.iter().position(|i| i.1 == input_name) else {
+        let names: Vec<&str> = inputs.iter().map(|i| i.1.as_str()).collect();
+        return fail(format!(
+            "--input {input_name}: not an input of \"{}\"; possible: {}",
+            c.name,
+            names.join(", ")
+        ));
+    };
+    let channels = train.channels();
+    let Some(row) = channels.iter().position(|ch| ch.1 == output_name) else {
+        return fail(format!(
+            "--output {output_name}: not an output of \"{}\" (its channels: x, each degree of \
+             freedom with _dot and _ddot, each element's .F, contactN.x, contactN.rail_z, \
+             contactN.F)",
+            c.name
+        ));
+    };
+    let model = if with_model {
+        let growing = train
+            .spectrum(&p)
+            .or_else(|e| fail(e.to_string()))?
+            .modes
+            .iter()
+            .any(|m| m.w.re > 0.0);
+        Some(
+            TrainForced::new(&train, &p, growing, &FitSettings::default())
+                .or_else(|e| fail(e.to_string()))?,
+        )
+    } else {
+        None
+    };
+    let mut text = String::from("f_hz,exact_re,exact_im");
+    if model.is_some() {
+        text.push_str(",model_re,model_im");
+    }
+    text.push('\n');
+    let Band {
+        f_min,
+        f_max,
+        points: n,
+    } = band;
+    for j in 0..n {
+        let f = f_min * (f_max / f_min).powf(j as f64 / (n - 1) as f64);
+        let s = num_complex::Complex64::new(0.0, 2.0 * std::f64::consts::PI * f);
+        let h = train
+            .transfer(&p, s, &[channels[row].0], &[inputs[col].0])
+            .or_else(|e| fail(e.to_string()))?[(0, 0)];
+        text.push_str(&format!("{f:e},{:e},{:e}", h.re, h.im));
+        if let Some(m) = &model {
+            let hm = m.model.transfer(s, row, col);
+            text.push_str(&format!(",{:e},{:e}", hm.re, hm.im));
+        }
+        text.push('\n');
+    }
+    write_text(csv, &text)
 }
 
 fn run(command: Command) -> Result<(), Failure> {
