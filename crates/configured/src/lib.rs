@@ -160,7 +160,7 @@ impl Definition {
 /// wheels x 120 poles, about 2000 states whose modal form no longer holds (an eigenvalue
 /// condition of 6.6e9, measured; docs/vehicles.md).
 fn has_inputs(config: &TrainConfig) -> bool {
-    config.vehicles.len() == 1
+    config.vehicles.len() == 1 // (TrainForced's rule)
 }
 
 /// The unit of a degree of freedom's channel of `order` (a pitch's in rad).

@@ -59,6 +59,13 @@ pub enum ModelError {
     /// The free response of a general configuration cannot be formed.
     #[error("the free response of this configuration cannot be formed: {reason}")]
     TrainResponse { reason: String },
+    /// The forced response of a train of several vehicles (docs/vehicles.md says why).
+    #[error(
+        "the forced response (inputs, frf --model) exists for a configuration of one vehicle; \
+         this one has {vehicles}: the rail couples every wheel of a train, and one fit of all \
+         their receptances does not hold (docs/vehicles.md); export or study each vehicle alone"
+    )]
+    TrainInputs { vehicles: usize },
     /// Root polishing did not converge.
     #[error("Newton iteration for a complex frequency did not converge near w = {w}")]
     NoConvergence { w: Complex64 },

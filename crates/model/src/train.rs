@@ -81,6 +81,8 @@ pub struct Train {
     pub wheel_dof: Vec<usize>,
     /// Contact stiffness and damping of each wheel.
     pub contact: Vec<(f64, f64)>,
+    /// Number of vehicles.
+    pub vehicles: usize,
     /// The assembled stiffness and damping matrices (built once: every evaluation of the
     /// characteristic matrix uses them).
     k_matrix: DMatrix<f64>,
@@ -295,6 +297,7 @@ impl Train {
             wheel_x: Vec::new(),
             wheel_dof: Vec::new(),
             contact: Vec::new(),
+            vehicles: config.vehicles.len(),
             k_matrix: DMatrix::zeros(0, 0),
             c_matrix: DMatrix::zeros(0, 0),
             blocks: Vec::new(),

@@ -807,6 +807,13 @@ fn frf_train(
             c.name
         ));
     };
+    if with_model && train.vehicles > 1 {
+        // (Before the spectrum, which takes seconds for a long train.)
+        let e = trackvehicle::model::ModelError::TrainInputs {
+            vehicles: train.vehicles,
+        };
+        return fail(e.to_string());
+    }
     let model = if with_model {
         let growing = train
             .spectrum(&p)

@@ -474,7 +474,8 @@ impl TrainForced {
         Some(d)
     }
 
-    /// Fits, realises and diagonalises `train` on `p`'s track; every fit that meets its bound
+    /// Fits, realises and diagonalises `train` (one vehicle: [`ModelError::TrainInputs`]
+    /// otherwise) on `p`'s track; every fit that meets its bound
     /// is then held to the exact transfers on 0.1 Hz to `set.f_spec` ([`Train::transfer`]) and
     /// the order raised until one passes. `accept_growing` when the exact spectrum has growing
     /// modes.
@@ -484,6 +485,11 @@ impl TrainForced {
         accept_growing: bool,
         set: &FitSettings,
     ) -> Result<TrainForced, ModelError> {
+        if train.vehicles > 1 {
+            return Err(ModelError::TrainInputs {
+                vehicles: train.vehicles,
+            });
+        }
         let beam = MovingBeam::new(p);
         let (etas, func) = train.separations();
         let inputs: Vec<TrainInput> = train.inputs().into_iter().map(|i| i.0).collect();
