@@ -1409,6 +1409,10 @@ mod refusals {
         ConfiguredVehicle::from_text(include_str!("../../../configs/coach.json")).expect("valid")
     }
 
+    fn freight() -> ConfiguredVehicle {
+        ConfiguredVehicle::from_text(include_str!("../../../configs/freight.json")).expect("valid")
+    }
+
     /// The track, v and g are held to their documented ranges (a red team's g = 1e308 gave
     /// NaN outputs with fmi2OK, track.I = 1e-12 a 30 s failure), offsets to a metre, a radian
     /// and 100 m/s or rad/s; each refusal names the parameter, and the same failing setup is
@@ -1510,11 +1514,13 @@ mod refusals {
     }
 
     /// InitialUnknowns both ways for the rows declared narrowly: each parameter moved by 1 %
-    /// (a zero one set to a small value) moves x never, contact1.x and contact4.x exactly when
+    /// (down where up would leave its range; a zero one set to a small value) moves x never, contact1.x and contact4.x exactly when
     /// it is one they list, v_critical exactly when it is one of its five.
     #[test]
     fn narrow_initial_dependencies_are_exact() {
-        let base = coach();
+        // (The freight wagon: as structured as the coach, its forced response five times
+        // faster to form, and each of its 60 parameters makes a setup of its own.)
+        let base = freight();
         let rows = base.table().rows();
         let watched: Vec<_> = ["x", "contact1.x", "contact4.x", "v_critical"]
             .iter()
@@ -1527,14 +1533,20 @@ mod refusals {
                 .expect("read");
             out
         };
-        let mut reference = coach();
+        let mut reference = freight();
         let before = read(&mut reference);
         for p in rows.iter().filter(|v| v.causality == Causality::Parameter) {
-            let mut m = coach();
+            let mut m = freight();
             let mut x = [0.0];
             m.get_real(FmiState::Instantiated, &[p.access], &mut x)
                 .expect("read");
-            let moved = if x[0] == 0.0 { 1e-4 } else { x[0] * 1.01 };
+            // Up by 1 %, or down where that would leave the documented range.
+            let up = x[0] * 1.01;
+            let moved = match m.range(&p.access) {
+                _ if x[0] == 0.0 => 1e-4,
+                Some((_, max)) if up > max => x[0] * 0.99,
+                _ => up,
+            };
             m.set(&p.access, Value::Real(moved));
             let after = read(&mut m);
             for (k, v) in watched.iter().enumerate() {

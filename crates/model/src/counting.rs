@@ -289,9 +289,13 @@ pub(crate) fn find_missing<S: Characteristic>(
     Ok(found)
 }
 
-/// Newton on det M / prod(w - known) from `start`; `None` if it does not converge.
+/// Newton on det M / prod(w - known) from `start`; `None` if it does not converge. Converged
+/// when a step is below 1e-15 relative, or below [`NOISE_FLOOR`] and no longer shrinking (the
+/// rounding of the determinant reached: a freight wagon's carbody pitch with track.I 1 % above
+/// the default cycled at 5e-15 to 8e-15 relative for sixty steps and was lost).
 fn newton_deflated<S: Characteristic>(sys: &S, known: &[C64], start: C64) -> Option<C64> {
     let mut w = start;
+    let mut last = f64::INFINITY;
     for _ in 0..60 {
         let ratio = newton_ratio(sys, w).ok()?;
         let repulsion: C64 = known.iter().map(|r| 1.0 / (w - r)).sum();
@@ -300,12 +304,18 @@ fn newton_deflated<S: Characteristic>(sys: &S, known: &[C64], start: C64) -> Opt
             return None;
         }
         w -= step;
-        if step.norm() <= 1e-15 * w.norm().max(1.0) {
+        let size = step.norm() / w.norm().max(1.0);
+        if size <= 1e-15 || (size <= NOISE_FLOOR && size > 0.25 * last) {
             return Some(w);
         }
+        last = size;
     }
     None
 }
+
+/// Relative Newton step below which a step that no longer shrinks (by at least a factor of
+/// four: quadratic convergence would square it) is the determinant's rounding, not progress.
+const NOISE_FLOOR: f64 = 1e-13;
 
 #[cfg(test)]
 mod tests {
