@@ -941,7 +941,7 @@ impl TrackVehicle {
             }
             s
         };
-        let mut t = seed
+        let t = seed
             .iter()
             .map(|&(get, _, d)| {
                 let x = get(&self.setup).abs();
@@ -950,40 +950,7 @@ impl TrackVehicle {
             .fold(f64::INFINITY, f64::min);
         let valid = |t: f64| along(t).validate().is_ok();
         let y = |t: f64| self.release_outputs(along(t), unknowns);
-        let mut halvings = 0;
-        while !(valid(t) && valid(-t)) && halvings < 8 {
-            t *= 0.5;
-            halvings += 1;
-        }
-        let central = valid(t) && valid(-t);
-        let direction = if central || valid(t) { 1.0 } else { -1.0 };
-        let one_sided = valid(direction * t) && valid(direction * 0.5 * t);
-        if !(central || one_sided) {
-            return Err(FmuError::InvalidArgument {
-                function: "fmi2GetDirectionalDerivative",
-                what: "a seed that leaves the parameters' ranges both ways".into(),
-                allowed: "a seed along which the parameters stay in their ranges".into(),
-            });
-        }
-        let (a, b, c, e) = if central {
-            (y(t)?, y(-t)?, y(0.5 * t)?, y(-0.5 * t)?)
-        } else {
-            let h = direction * t;
-            (y(h)?, y(0.5 * h)?, y(0.0)?, Vec::new())
-        };
-        Ok((0..unknowns.len())
-            .map(|j| {
-                if central {
-                    let d_t = (a[j] - b[j]) / (2.0 * t);
-                    let d_half = (c[j] - e[j]) / t;
-                    (4.0 * d_half - d_t) / 3.0
-                } else {
-                    // f'(0) = (-3 f(0) + 4 f(h/2) - f(h)) / h.
-                    let h = direction * t;
-                    (-3.0 * c[j] + 4.0 * b[j] - a[j]) / h
-                }
-            })
-            .collect())
+        crate::fmu::derivative::along_seed(t, valid, y)
     }
 }
 

@@ -221,3 +221,87 @@ fn states_carry_the_inputs_and_a_refused_step_changes_nothing() {
     assert!(e.to_string().contains("irregularity2.r"), "{e}");
     assert_eq!(read(&mut m, FmiState::StepComplete, &names), before);
 }
+
+/// fmi2GetDirectionalDerivative by inputs: in Initialization Mode the outputs' change per unit
+/// input at the release, after it the change at a communication point (each against the
+/// outputs read before and after setting the input: the model is linear in its inputs); and
+/// by a parameter in Initialization Mode: the coach's contact force per kilogram of carbody,
+/// g / 4 (each wheel carries a quarter of it, the coach being statically determinate).
+#[test]
+fn directional_derivatives_are_the_outputs_change() {
+    let mut m = coach();
+    let outputs: Vec<Access> = m
+        .table()
+        .rows()
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.ty == ScalarType::Real)
+        .map(|v| v.access)
+        .collect();
+    let input = access(&m, "irregularity2.r");
+    let read_all = |m: &mut ConfiguredVehicle, state: FmiState| {
+        let mut out = vec![0.0; outputs.len()];
+        m.get_real(state, &outputs, &mut out).expect("read");
+        out
+    };
+    for state in [FmiState::InitializationMode, FmiState::StepComplete] {
+        if state == FmiState::StepComplete {
+            m.exit_initialization(&Quiet).expect("solved");
+            for _ in 0..10 {
+                m.do_step(1e-3, &Quiet).expect("step");
+            }
+        }
+        let mut dv = vec![0.0; outputs.len()];
+        m.directional_derivative(state, &outputs, &[input], &[1.0], &mut dv)
+            .expect("derivative");
+        let before = read_all(&mut m, state);
+        let du = 1e-4;
+        m.set(&input, Value::Real(du));
+        let after = read_all(&mut m, state);
+        m.set(&input, Value::Real(0.0));
+        let mut moved = 0;
+        for k in 0..outputs.len() {
+            let change = (after[k] - before[k]) / du;
+            // (The difference of two outputs carries their rounding: a few ulps of the static
+            // value, over du.)
+            let rounding = 8.0 * f64::EPSILON * before[k].abs() / du;
+            assert!(
+                (change - dv[k]).abs() <= 1e-6 * change.abs().max(dv[k].abs()) + rounding,
+                "{state:?} {}: {change} vs {} (before {}, after {})",
+                m.table()
+                    .rows()
+                    .iter()
+                    .find(|v| v.access == outputs[k])
+                    .expect("a row")
+                    .name,
+                dv[k],
+                before[k],
+                after[k]
+            );
+            moved += usize::from(dv[k] != 0.0);
+        }
+        assert!(moved > 5, "{state:?}: {moved}");
+    }
+    let mut m = coach();
+    let mass = access(&m, "coach.carbody.mass");
+    let force = access(&m, "contact1.F");
+    let mut dv = [0.0];
+    m.directional_derivative(
+        FmiState::InitializationMode,
+        &[force],
+        &[mass],
+        &[1.0],
+        &mut dv,
+    )
+    .expect("by a parameter");
+    let g = m.setup.params.g;
+    assert!(
+        (dv[0] - g / 4.0).abs() < 1e-6 * g,
+        "{} vs {}",
+        dv[0],
+        g / 4.0
+    );
+    let e = m
+        .directional_derivative(FmiState::StepComplete, &[force], &[mass], &[1.0], &mut dv)
+        .expect_err("parameters only in Initialization Mode");
+    assert!(e.to_string().contains("after Initialization Mode"), "{e}");
+}

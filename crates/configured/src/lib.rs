@@ -734,6 +734,64 @@ fn release_drive(f: &TrainForced, inputs: &Inputs<Vec<f64>>) -> ForcedState {
     f.release(&inputs.u)
 }
 
+/// Whether a row is a Real parameter (the track's, v, g, a number of the configuration, an
+/// initial offset).
+fn is_parameter(a: &Access) -> bool {
+    matches!(a, Access::Track(_) | Access::Field(_) | Access::Initial(_))
+}
+
+impl ConfiguredVehicle {
+    /// The derivative of the release's `unknowns` along the parameters' part of the seed
+    /// (`knowns` that are parameters, with their `dv_known`): each seeded parameter moved by t
+    /// times its seed in an instance of its own (solved for that setup), differentiated by
+    /// [`trackvehicle_fmi2::fmu::derivative::along_seed`] from t = 1e-4 of each value (1e-4 in
+    /// its unit where the value is 0), within the parameters' documented ranges.
+    fn derivative_by_parameters(
+        &self,
+        unknowns: &[Access],
+        knowns: &[Access],
+        dv_known: &[f64],
+    ) -> Result<Vec<f64>, FmuError> {
+        let value = |a: &Access| match *a {
+            Access::Track(k) => self.setup.params.value(k).0,
+            Access::Field(i) => self.def.fields[i].field.get(&self.setup.config),
+            Access::Initial(i) => self.setup.offsets[i],
+            _ => 0.0,
+        };
+        let seed: Vec<(Access, f64, f64)> = knowns
+            .iter()
+            .zip(dv_known)
+            .filter(|(a, d)| is_parameter(a) && **d != 0.0)
+            .map(|(a, d)| (*a, value(a), *d))
+            .collect();
+        if seed.is_empty() {
+            return Ok(vec![0.0; unknowns.len()]);
+        }
+        let t = seed
+            .iter()
+            .map(|&(_, x, d)| 1e-4 * if x != 0.0 { x.abs() } else { 1.0 } / d.abs())
+            .fold(f64::INFINITY, f64::min);
+        let valid = |t: f64| {
+            seed.iter().all(|&(a, x, d)| {
+                self.range(&a)
+                    .is_none_or(|(lo, hi)| (lo..=hi).contains(&(x + t * d)))
+            })
+        };
+        let y = |t: f64| -> Result<Vec<f64>, FmuError> {
+            let mut m = ConfiguredVehicle::fresh(self.def);
+            m.setup = self.setup.clone();
+            m.inputs = self.inputs.clone();
+            for &(a, x, d) in &seed {
+                m.set(&a, Value::Real(x + t * d));
+            }
+            let mut out = vec![0.0; unknowns.len()];
+            m.get_real(FmiState::InitializationMode, unknowns, &mut out)?;
+            Ok(out)
+        };
+        trackvehicle_fmi2::fmu::derivative::along_seed(t, valid, y)
+    }
+}
+
 impl ConfiguredVehicle {
     /// Updates contactN.lost; logs each new loss of contact once (fmi2Warning), as
     /// TrackVehicle.fmu does.
@@ -793,7 +851,7 @@ impl FmuModel for ConfiguredVehicle {
         units: UNITS,
         can_interpolate_inputs: true,
         max_output_derivative_order: 2,
-        provides_directional_derivative: false,
+        provides_directional_derivative: true,
         state_magic: b"TVTRAIN1",
         state_version: 1,
         docs: DocsInfo {
@@ -1128,6 +1186,85 @@ impl FmuModel for ConfiguredVehicle {
                     })
                 }
             };
+        }
+        Ok(())
+    }
+
+    /// Outputs by inputs (the forced model's feed-through: D_0 in Initialization Mode, where
+    /// an input is there from the release, D = C B_1 + D_0 afterwards, where one set at a
+    /// communication point acts at once through the contact dampers' impulse too), and in
+    /// Initialization Mode by Real parameters (the solution differentiated numerically,
+    /// `fmu::derivative::along_seed`).
+    fn directional_derivative(
+        &mut self,
+        state: FmiState,
+        unknowns: &[Access],
+        knowns: &[Access],
+        dv_known: &[f64],
+        dv_unknown: &mut [f64],
+    ) -> Result<(), FmuError> {
+        let invalid = |what: String, allowed: &str| FmuError::InvalidArgument {
+            function: "fmi2GetDirectionalDerivative",
+            what,
+            allowed: allowed.into(),
+        };
+        if let Some(k) = knowns
+            .iter()
+            .position(|a| !matches!(a, Access::Input(_)) && !is_parameter(a))
+        {
+            return Err(invalid(
+                format!("known {k} is neither an input nor a Real parameter"),
+                "inputs, and in Initialization Mode Real parameters",
+            ));
+        }
+        if let Some(k) = unknowns
+            .iter()
+            .position(|a| !matches!(a, Access::Channel(_)))
+        {
+            return Err(invalid(
+                format!("unknown {k} is not a Real output"),
+                "Real outputs as unknowns",
+            ));
+        }
+        let by_parameters = knowns.iter().any(is_parameter);
+        if by_parameters && state != FmiState::InitializationMode {
+            return Err(invalid(
+                "a parameter as known after Initialization Mode".into(),
+                "inputs as knowns",
+            ));
+        }
+        let by_setup = if by_parameters {
+            Some(self.derivative_by_parameters(unknowns, knowns, dv_known)?)
+        } else {
+            None
+        };
+        let models = self.solve()?.models.clone();
+        let seeded = knowns
+            .iter()
+            .zip(dv_known)
+            .any(|(a, d)| matches!(a, Access::Input(_)) && *d != 0.0);
+        let d = match &models.forced {
+            Ok(f) if state.before_exit_initialization() => Some(&f.realization.d0),
+            Ok(f) => Some(&f.realization.d),
+            Err(why) if seeded => {
+                return Err(FmuError::Model(format!(
+                    "fmi2GetDirectionalDerivative: the forced response is not available: {why}"
+                )))
+            }
+            Err(_) => None,
+        };
+        for (j, (dv, row)) in dv_unknown.iter_mut().zip(unknowns).enumerate() {
+            let Access::Channel(c) = *row else {
+                unreachable!("checked above")
+            };
+            *dv = by_setup.as_ref().map_or(0.0, |b| b[j]);
+            if let Some(d) = d {
+                for (k, dk) in knowns.iter().zip(dv_known) {
+                    if let Access::Input(i) = *k {
+                        *dv += d[(c, i)] * dk;
+                    }
+                }
+            }
         }
         Ok(())
     }

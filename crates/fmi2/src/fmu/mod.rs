@@ -19,6 +19,7 @@
 //! the FMU-state format.
 
 pub mod clock;
+pub mod derivative;
 pub mod state;
 pub mod table;
 
