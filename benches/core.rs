@@ -183,6 +183,41 @@ fn trains(c: &mut Criterion) {
             out[0]
         })
     });
+    // The forced response of the bogie vehicles: start-up (fit, realisation, modal form and
+    // the check against the exact transfers) and a step with every input ramping and every
+    // channel read.
+    {
+        use trackvehicle::model::forced::continuum::FitSettings;
+        use trackvehicle::model::forced::stepper::Inputs;
+        use trackvehicle::model::train::TrainForced;
+        g.sample_size(10);
+        for name in ["coach", "freight"] {
+            let t = train(name);
+            g.bench_function(format!("forced start-up, {name}"), |b| {
+                b.iter(|| TrainForced::new(&t, black_box(&p), false, &FitSettings::default()).unwrap())
+            });
+        }
+        let f = TrainForced::new(&t, &p, false, &FitSettings::default()).unwrap();
+        let mut s = f.model.quiet();
+        let mut inputs = Inputs::zeros(f.model.inputs());
+        for (k, (u, r)) in inputs.u.iter_mut().zip(inputs.u_dot.iter_mut()).enumerate() {
+            *u = 1e-6 * (k as f64 + 1.0);
+            *r = 1e-9;
+        }
+        let start = inputs.clone();
+        let mut y = vec![0.0; f.model.outputs()];
+        g.sample_size(100);
+        g.bench_function("coach forced step, all inputs ramping, all outputs", |b| {
+            b.iter(|| {
+                f.model.step(&mut s, &mut inputs, black_box(1e-3));
+                if inputs.u[0] > 1e-3 {
+                    inputs = start.clone();
+                }
+                f.model.outputs_into(&s, &inputs, &mut y);
+                y[0]
+            })
+        });
+    }
     g.finish();
 }
 
