@@ -194,7 +194,9 @@ fn trains(c: &mut Criterion) {
         for name in ["coach", "freight"] {
             let t = train(name);
             g.bench_function(format!("forced start-up, {name}"), |b| {
-                b.iter(|| TrainForced::new(&t, black_box(&p), false, &FitSettings::default()).unwrap())
+                b.iter(|| {
+                    TrainForced::new(&t, black_box(&p), false, &FitSettings::default()).unwrap()
+                })
             });
         }
         let f = TrainForced::new(&t, &p, false, &FitSettings::default()).unwrap();

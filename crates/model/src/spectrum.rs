@@ -33,7 +33,7 @@ use super::counting::{find_missing, remaining_in_region, MAX_SEGMENT};
 use super::error::ModelError;
 use super::params::Params;
 use super::system::{Characteristic, ModeShape, System};
-use super::tracking::follow_from_rigid_track;
+use super::tracking::{follow_clusters_from_rigid_track, follow_from_rigid_track};
 
 /// Right edge of the search region [1/s] (unstable modes up to this growth rate are found).
 pub const RE_MAX: f64 = 300.0;
@@ -245,7 +245,15 @@ pub(crate) fn find_zeros<S: Characteristic>(sys: &S) -> Result<Zeros, ModelError
     let cut = sys.beam().cut();
     let region = SearchRegion::new(&cut);
     let vehicle_count = sys.rigid_track_eigenvalues().len();
-    let (vehicle, selection) = match follow_from_rigid_track(sys, &region) {
+    // Newton on the determinant from each rigid-track eigenvalue (the wagon), else whole
+    // clusters by successive linear problems (identical bogies and coaches).
+    let followed = follow_from_rigid_track(sys, &region).or_else(|e| match e {
+        ModelError::TooFewVehicleModes { .. } if sys.follows_clusters() => {
+            follow_clusters_from_rigid_track(sys, &region).map_err(|_| e)
+        }
+        e => Err(e),
+    });
+    let (vehicle, selection) = match followed {
         Ok(v) => (v, VehicleSelection::FromRigidTrack),
         Err(ModelError::TooFewVehicleModes { detail, .. }) => {
             (Vec::new(), VehicleSelection::LeastDamped { reason: detail })

@@ -106,6 +106,21 @@ pub trait Characteristic: Sized {
     fn polish_cluster(&self, _w: C64, _n: usize) -> Option<Vec<C64>> {
         None
     }
+    /// The method of successive linear problems about `c`: T(c + d) ~ T(c) + d T'(c) for the
+    /// characteristic matrix T, so the zeros near c are c - nu for the eigenvalues nu of
+    /// T'(c)^-1 T(c), returned nearest zero first. Every member of a cluster at once, each a
+    /// simple zero of its eigenvalue where the determinant's is (nearly) multiple. None where
+    /// not provided (the wagon's determinant is not formed from a matrix) or singular.
+    fn linear_offsets(&self, _c: C64) -> Option<Vec<C64>> {
+        None
+    }
+    /// Whether the vehicle modes are followed from the rigid track cluster by cluster by
+    /// [`Characteristic::linear_offsets`] where Newton on the determinant cannot start
+    /// (tracking.rs, `follow_clusters_from_rigid_track`): where its matrices are small enough
+    /// for an eigenvalue problem per step to pay.
+    fn follows_clusters(&self) -> bool {
+        false
+    }
 }
 
 impl Characteristic for System {

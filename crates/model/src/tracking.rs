@@ -354,3 +354,322 @@ pub(crate) fn follow_from_rigid_track<S: Characteristic>(
     }
     Ok(roots)
 }
+
+/// Zeros closer than this (relative) are followed as one cluster.
+const CLUSTER_DISTANCE: f64 = 1e-3;
+
+/// Steps (accepted or not) after which the clusters' continuation is given up.
+const MAX_CLUSTER_STEPS: usize = 200;
+
+/// The indices of `w` grouped by single linkage: members closer than `distance` (relative)
+/// share a group, in the order of their first members.
+fn groups(w: &[C64], distance: f64) -> Vec<Vec<usize>> {
+    let n = w.len();
+    let mut label: Vec<usize> = (0..n).collect();
+    for i in 0..n {
+        for j in 0..i {
+            if (w[i] - w[j]).norm() < distance * w[i].norm().max(1.0) {
+                let (a, b) = (label[i], label[j]);
+                label.iter_mut().filter(|l| **l == a).for_each(|l| *l = b);
+            }
+        }
+    }
+    let mut out: Vec<Vec<usize>> = Vec::new();
+    for i in 0..n {
+        match out.iter_mut().find(|c| label[c[0]] == label[i]) {
+            Some(c) => c.push(i),
+            None => out.push(vec![i]),
+        }
+    }
+    out
+}
+
+/// The zeros of one cluster near the predicted `members` by successive linear problems
+/// ([`Characteristic::linear_offsets`]): about the members' centroid, each member takes the
+/// zero of the linearisation nearest its prediction (each zero once, the closest pairs first),
+/// and the centroid moves to theirs until it settles (within relative `tol`, or at the rounding:
+/// below 1e-12 and no longer shrinking). None if the linearisation fails or does not settle.
+fn cluster_step<S: Characteristic>(sys: &S, members: &[C64], tol: f64) -> Option<Vec<C64>> {
+    let k = members.len();
+    let mut c: C64 = members.iter().sum::<C64>() / k as f64;
+    let real = members.iter().all(|w| w.im == 0.0);
+    let mut last = f64::INFINITY;
+    for _ in 0..12 {
+        let nu = sys.linear_offsets(c)?;
+        if nu.len() < k {
+            return None;
+        }
+        // The linearisation is good near c: its zeros within a few cluster radii of it.
+        let mut zeros: Vec<C64> = nu.iter().take(4 * k + 4).map(|n| c - n).collect();
+        if real {
+            zeros.iter_mut().for_each(|z| z.im = 0.0);
+        }
+        let mut pairs: Vec<(f64, usize, usize)> = (0..zeros.len())
+            .flat_map(|z| (0..k).map(move |m| (z, m)))
+            .map(|(z, m)| ((zeros[z] - members[m]).norm(), z, m))
+            .collect();
+        pairs.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut out = vec![None; k];
+        let mut used = vec![false; zeros.len()];
+        for (_, z, m) in pairs {
+            if out[m].is_none() && !used[z] {
+                out[m] = Some(zeros[z]);
+                used[z] = true;
+            }
+        }
+        let out: Vec<C64> = out.into_iter().collect::<Option<_>>()?;
+        let next: C64 = out.iter().sum::<C64>() / k as f64;
+        let moved = (next - c).norm() / next.norm().max(1.0);
+        c = next;
+        let settled = moved <= tol || (moved <= 1e-12 && moved > 0.25 * last);
+        last = moved;
+        if settled {
+            return Some(out);
+        }
+    }
+    None
+}
+
+/// Refines one zero by Newton steps `step(z)` until a step is below 1e-15 relative or at the
+/// rounding (below `floor` and no longer shrinking by a factor of four).
+fn polish_with(w: C64, floor: f64, step: impl Fn(C64) -> Option<C64>) -> Option<C64> {
+    let mut z = w;
+    let mut last = f64::INFINITY;
+    for _ in 0..30 {
+        let mut s = step(z)?;
+        if !(s.re.is_finite() && s.im.is_finite()) {
+            return None;
+        }
+        if w.im == 0.0 {
+            s.im = 0.0;
+        }
+        z -= s;
+        let size = s.norm() / z.norm().max(1.0);
+        if size <= 1e-15 || (size <= floor && size > 0.25 * last) {
+            return Some(z);
+        }
+        last = size;
+    }
+    None
+}
+
+/// A simple zero polished by Newton on the determinant (rounding near 1e-14 relative).
+fn polish_simple<S: Characteristic>(sys: &S, w: C64) -> Option<C64> {
+    polish_with(w, 1e-13, |z| newton_ratio(sys, z).ok())
+}
+
+/// A member of a near-multiple zero polished by successive linear problems about itself (the
+/// eigenvalue of the linearisation nearest zero: quadratic convergence to the nearest zero,
+/// simple for its eigenvalue where the determinant's is nearly multiple; the eigenvalues'
+/// rounding near 1e-11 relative).
+fn polish_member<S: Characteristic>(sys: &S, w: C64) -> Option<C64> {
+    polish_with(w, 1e-10, |z| sys.linear_offsets(z)?.first().copied())
+}
+
+/// [`follow_from_rigid_track`] for systems with near-equal rigid-track eigenvalues (identical
+/// bogies, identical coaches: clusters whose members the rail splits by e^{-beta L}), where
+/// Newton on the determinant cannot start: the rigid-track eigenvalues (Im >= 0) are grouped
+/// into clusters of members closer than [`CLUSTER_DISTANCE`] (regrouped at every step), and each
+/// cluster is followed as a whole by successive linear problems about its centroid (every member at once, distinct as
+/// the linearisation's eigenvalues are), the track stiffness factor epsilon from 1e-6 to 1 as
+/// there. A step is accepted when every cluster settled, each centroid moved by less than a
+/// quarter of the distance it travelled from its prediction, no zero crossed the cut and all
+/// the zeros are distinct; at epsilon = 1 each zero is polished alone (Newton on the
+/// determinant, or for the members of a near-multiple zero successive linear problems). Needs
+/// [`Characteristic::linear_offsets`].
+pub(crate) fn follow_clusters_from_rigid_track<S: Characteristic>(
+    sys: &S,
+    region: &SearchRegion,
+) -> Result<Vec<C64>, ModelError> {
+    let lost = |detail: String| ModelError::TooFewVehicleModes { found: 0, detail };
+    let all = sys.rigid_track_eigenvalues();
+    let scale = all.iter().map(|w| w.norm()).fold(0.0, f64::max);
+    let mut reps: Vec<C64> = all
+        .iter()
+        .filter(|w| w.im >= -1e-12 * scale)
+        .map(|w| {
+            if w.im.abs() <= 1e-12 * scale {
+                C64::new(w.re, 0.0)
+            } else {
+                *w
+            }
+        })
+        .collect();
+    reps.sort_by(|a, b| a.im.total_cmp(&b.im).then(a.re.total_cmp(&b.re)));
+    let n = reps.len();
+    let centroid = |w: &[C64], c: &[usize]| c.iter().map(|&i| w[i]).sum::<C64>() / c.len() as f64;
+    let mut roots = reps.clone();
+    let mut s = LOG_EPS_START;
+    let mut ds = 1.0f64;
+    let mut history: Vec<(f64, Vec<C64>)> = vec![(0.0, reps.clone())];
+    let mut at_start = true;
+    // (The coach takes 16 steps, the freight wagon 93, its wheelset modes swinging about the
+    // track's between epsilon = 0.05 and 0.2; one that needs far more is given up, and the
+    // subdivision of the region then finds its zeros.)
+    for attempt in 0.. {
+        if attempt == MAX_CLUSTER_STEPS {
+            return Err(lost(format!(
+                "the clusters' continuation from the rigid track took more than \
+                 {MAX_CLUSTER_STEPS} steps"
+            )));
+        }
+        let s_new = if at_start { s } else { (s + ds).min(0.0) };
+        let e_new = 10f64.powf(s_new);
+        let predicted = if at_start {
+            roots.clone()
+        } else {
+            let mut points: Vec<&[C64]> = vec![&roots];
+            points.extend(history.iter().map(|h| h.1.as_slice()));
+            let mut xs = vec![10f64.powf(s)];
+            xs.extend(history.iter().map(|h| h.0));
+            predict(&points, &lagrange_weights(&xs, e_new), &vec![None; n])
+        };
+        let stiff = sys.stiffened(e_new);
+        let cut = stiff.beam().cut();
+        let mut trial = predicted.clone();
+        let mut accepted = true;
+        let mut leaves = None;
+        // The clusters of the last accepted zeros: members that drift apart are followed
+        // apart, zeros that meet together.
+        let clusters = groups(&roots, CLUSTER_DISTANCE);
+        for c in &clusters {
+            let members: Vec<C64> = c.iter().map(|&i| predicted[i]).collect();
+            match cluster_step(&stiff, &members, STEP_TOL) {
+                Some(z) => {
+                    for (&i, w) in c.iter().zip(z) {
+                        trial[i] = w;
+                    }
+                }
+                None => {
+                    accepted = false;
+                    break;
+                }
+            }
+            if !at_start && history.len() > 1 {
+                let (new, pred, from) = (
+                    centroid(&trial, c),
+                    centroid(&predicted, c),
+                    centroid(&roots, c),
+                );
+                let noise = 10.0 * STEP_TOL * new.norm();
+                if (new - pred).norm() > 0.25 * (new - from).norm() + noise {
+                    accepted = false;
+                }
+            }
+            for &i in c {
+                if step_leaves_sheet(&cut, roots[i], trial[i]) {
+                    leaves = Some(i);
+                    accepted = false;
+                }
+            }
+        }
+        // Distinct zeros across clusters (two clusters must not claim one zero; within one the
+        // linearisation's eigenvalues are its members, equal to rounding where the rail's
+        // coupling is still below it at small epsilon).
+        if accepted {
+            let label = |i: usize| clusters.iter().position(|c| c.contains(&i));
+            'pairs: for i in 0..n {
+                for j in 0..i {
+                    let apart = (trial[i] - trial[j]).norm() > 1e-13 * trial[i].norm().max(1.0);
+                    if !apart && label(i) != label(j) {
+                        accepted = false;
+                        break 'pairs;
+                    }
+                }
+            }
+        }
+        if accepted {
+            if at_start {
+                at_start = false;
+                roots = trial;
+                continue;
+            }
+            history.insert(0, (10f64.powf(s), std::mem::replace(&mut roots, trial)));
+            history.truncate(2);
+            s = s_new;
+            if s >= 0.0 {
+                break;
+            }
+            ds = (ds * 1.25).min(1.5);
+            continue;
+        }
+        if at_start {
+            return Err(lost(
+                "the clusters' continuation from the rigid track did not start".into(),
+            ));
+        }
+        ds *= 0.5;
+        if ds < 1e-4 {
+            let eps = 10f64.powf(s);
+            return Err(lost(match leaves {
+                Some(j) => format!(
+                    "the vehicle mode that starts at the rigid-track eigenvalue {} reaches the \
+                     cut at track-stiffness factor epsilon = {eps:.3e}",
+                    reps[j]
+                ),
+                None => format!(
+                    "the clusters' continuation from the rigid track stalled at epsilon = \
+                     {eps:.3e}"
+                ),
+            }));
+        }
+    }
+    // At epsilon = 1, level by level: the zeros regrouped by closeness (1e-2, 1e-4, 1e-6
+    // relative) and each group's members taken from the linearisation about its settled
+    // centroid, each within the square of its group's radius of its zero (a wide cluster's
+    // centroid linearisation is off by that square: 1e-4 relative for the coach's four
+    // wheelset modes, 2.7 % apart, whose pairs are 3e-8 apart); then each polished alone.
+    for level in [1e-2, 1e-4, 1e-6] {
+        for c in groups(&roots, level) {
+            if c.len() < 2 {
+                continue;
+            }
+            let members: Vec<C64> = c.iter().map(|&i| roots[i]).collect();
+            let z = cluster_step(sys, &members, 1e-14)
+                .ok_or_else(|| lost("the clusters' final linearisation did not settle".into()))?;
+            for (&i, w) in c.iter().zip(z) {
+                roots[i] = w;
+            }
+        }
+    }
+    let mut alone = vec![true; n];
+    for c in groups(&roots, 1e-6) {
+        if c.len() > 1 {
+            c.iter().for_each(|&i| alone[i] = false);
+        }
+    }
+    let mut out = Vec::with_capacity(2 * n);
+    for (w, alone) in roots.into_iter().zip(alone) {
+        let polished = if alone {
+            polish_simple(sys, w)
+        } else {
+            polish_member(sys, w)
+        };
+        let w = polished.ok_or_else(|| {
+            lost(format!(
+                "the polish of the vehicle mode near w = {w} failed"
+            ))
+        })?;
+        if !region.contains(w) {
+            return Err(lost(format!(
+                "the vehicle mode at w = {w} lies outside the search region"
+            )));
+        }
+        out.push(w);
+        if w.im != 0.0 {
+            out.push(w.conj());
+        }
+    }
+    // Distinct after the polish too (each member its own zero).
+    for i in 0..out.len() {
+        for j in 0..i {
+            if (out[i] - out[j]).norm() <= 1e-13 * out[i].norm().max(1.0) {
+                return Err(lost(format!(
+                    "two vehicle modes polished to one zero at w = {}",
+                    out[i]
+                )));
+            }
+        }
+    }
+    Ok(out)
+}

@@ -198,29 +198,39 @@ impl Characteristic for TrainSystem<'_> {
     fn needs_every_vehicle_mode(&self) -> bool {
         false
     }
+    /// One vehicle's 14 x 14 eigenvalue problems follow its clusters in 15 ms (the coach);
+    /// four coaches' 56 x 56 took 42 s and did not settle, so trains (where the Schur
+    /// complement pays) keep the subdivision.
+    fn follows_clusters(&self) -> bool {
+        !self.train.schur_pays()
+    }
+    fn linear_offsets(&self, c: num_complex::Complex64) -> Option<Vec<num_complex::Complex64>> {
+        use num_complex::Complex64 as C64;
+        let t = self.train.matrix_on(&self.beam, c).ok()?;
+        let h = 1e-7 * c.norm().max(1.0);
+        let t_h = self.train.matrix_on(&self.beam, c + h).ok()?;
+        let dt = (t_h - &t) / C64::new(h, 0.0);
+        let m = dt.lu().solve(&t)?;
+        let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 0)?;
+        let mut l: Vec<C64> = schur.eigenvalues()?.iter().copied().collect();
+        if l.iter().any(|x| !(x.re.is_finite() && x.im.is_finite())) {
+            return None;
+        }
+        l.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+        Some(l)
+    }
     fn polish_cluster(
         &self,
         w: num_complex::Complex64,
         n: usize,
     ) -> Option<Vec<num_complex::Complex64>> {
         use num_complex::Complex64 as C64;
-        // The method of successive linear problems: about a point c, T(c + d) ~ T(c) + d T'(c),
-        // so the zeros near c are c - lambda for the eigenvalues lambda of T'(c)^-1 T(c) nearest
-        // zero. From the cell's centre: the n nearest give the cluster's members (distinct
-        // where the linearisation separates them); each is then refined by the same step about
-        // itself, keeping the eigenvalue nearest zero (quadratic convergence to the nearest
-        // zero, a simple zero of that eigenvalue even where the determinant's is multiple).
-        let offsets = |c: C64| -> Option<Vec<C64>> {
-            let t = self.train.matrix_on(&self.beam, c).ok()?;
-            let h = 1e-7 * c.norm().max(1.0);
-            let t_h = self.train.matrix_on(&self.beam, c + h).ok()?;
-            let dt = (t_h - &t) / C64::new(h, 0.0);
-            let m = dt.lu().solve(&t)?;
-            let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 0)?;
-            let mut l: Vec<C64> = schur.eigenvalues()?.iter().copied().collect();
-            l.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
-            Some(l)
-        };
+        // From the cell's centre the n nearest zeros of the linearisation give the cluster's
+        // members (distinct where the linearisation separates them); each is then refined by
+        // the same step about itself, keeping the eigenvalue nearest zero (quadratic
+        // convergence to the nearest zero, a simple zero of that eigenvalue even where the
+        // determinant's is multiple).
+        let offsets = |c: C64| self.linear_offsets(c);
         let mut starts = offsets(w)?;
         starts.truncate(n);
         starts
