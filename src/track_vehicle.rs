@@ -607,22 +607,12 @@ impl FmuModel for TrackVehicle {
         orders: &[i32],
         values: &[f64],
     ) -> Result<(), FmuError> {
-        for (k, (row, order)) in rows.iter().zip(orders).enumerate() {
-            if !matches!(row, Access::Input(_)) {
-                return Err(FmuError::InvalidArgument {
-                    function: "fmi2SetRealInputDerivatives",
-                    what: format!("value reference {k} of the call is not an input"),
-                    allowed: "the inputs irregularity1.r ... carbody.M".into(),
-                });
-            }
-            if *order != 1 {
-                return Err(FmuError::InvalidArgument {
-                    function: "fmi2SetRealInputDerivatives",
-                    what: format!("order {order}"),
-                    allowed: "order 1 (inputs linear over a step)".into(),
-                });
-            }
-        }
+        crate::fmu::check_input_derivatives(
+            rows,
+            orders,
+            |row| matches!(row, Access::Input(_)),
+            "the inputs irregularity1.r ... carbody.M",
+        )?;
         for (row, x) in rows.iter().zip(values) {
             if let Access::Input(i) = row {
                 i.check(*x, true)

@@ -1099,23 +1099,12 @@ impl FmuModel for ConfiguredVehicle {
         orders: &[i32],
         values: &[f64],
     ) -> Result<(), FmuError> {
-        for (k, (row, order)) in rows.iter().zip(orders).enumerate() {
-            if !matches!(row, Access::Input(_)) {
-                return Err(FmuError::InvalidArgument {
-                    function: "fmi2SetRealInputDerivatives",
-                    what: format!("value reference {k} of the call is not an input"),
-                    allowed: "the inputs (irregularityN.r, <element>.Fa, <body>.F, <body>.M)"
-                        .into(),
-                });
-            }
-            if *order != 1 {
-                return Err(FmuError::InvalidArgument {
-                    function: "fmi2SetRealInputDerivatives",
-                    what: format!("order {order}"),
-                    allowed: "order 1 (inputs linear over a step)".into(),
-                });
-            }
-        }
+        trackvehicle_fmi2::fmu::check_input_derivatives(
+            rows,
+            orders,
+            |row| matches!(row, Access::Input(_)),
+            "the inputs (irregularityN.r, <element>.Fa, <body>.F, <body>.M)",
+        )?;
         for (row, x) in rows.iter().zip(values) {
             if let Access::Input(i) = row {
                 self.check_input(*i, *x, true)

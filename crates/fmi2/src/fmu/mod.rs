@@ -292,6 +292,33 @@ pub trait FmuModel: Sized + Send + 'static {
     }
 }
 
+/// Checks an fmi2SetRealInputDerivatives call of a model whose inputs are linear over a step:
+/// every row an input (`is_input`; `inputs` names them in the refusal), every order 1.
+pub fn check_input_derivatives<A>(
+    rows: &[A],
+    orders: &[i32],
+    is_input: impl Fn(&A) -> bool,
+    inputs: &str,
+) -> Result<(), FmuError> {
+    for (k, (row, order)) in rows.iter().zip(orders).enumerate() {
+        if !is_input(row) {
+            return Err(FmuError::InvalidArgument {
+                function: "fmi2SetRealInputDerivatives",
+                what: format!("value reference {k} of the call is not an input"),
+                allowed: inputs.into(),
+            });
+        }
+        if *order != 1 {
+            return Err(FmuError::InvalidArgument {
+                function: "fmi2SetRealInputDerivatives",
+                what: format!("order {order}"),
+                allowed: "order 1 (inputs linear over a step)".into(),
+            });
+        }
+    }
+    Ok(())
+}
+
 /// Refuses fmi2GetRealOutputDerivatives orders outside 1..=`max` (the model's
 /// maxOutputDerivativeOrder), naming the first.
 pub fn check_derivative_orders(orders: &[i32], max: u32) -> Result<(), FmuError> {
