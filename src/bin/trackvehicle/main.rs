@@ -675,6 +675,7 @@ fn simulate_train(
 }
 
 /// The frequency band and grid of `frf`.
+#[derive(Clone, Copy)]
 struct Band {
     f_min: f64,
     f_max: f64,
@@ -720,11 +721,6 @@ fn frf(
             ))
         }
     };
-    let Band {
-        f_min,
-        f_max,
-        points: n,
-    } = band;
     let exact = ExactModel::new(&p, probe_xi);
     let model = if with_model {
         let growing = Spectrum::solve(&p)
@@ -736,28 +732,57 @@ fn frf(
     } else {
         None
     };
-    let mut text = String::from("f_hz,exact_re,exact_im");
-    if model.is_some() {
-        text.push_str(",model_re,model_im");
-    }
-    text.push('\n');
-    for j in 0..n {
-        let f = f_min * (f_max / f_min).powf(j as f64 / (n - 1) as f64);
-        let s = num_complex::Complex64::new(0.0, 2.0 * std::f64::consts::PI * f);
+    let text = frf_csv(&band, |s| {
         let t = exact.transfer(s).or_else(|e| fail(e.to_string()))?[input.index()];
         let h = if row == PROBE {
             t.probe
         } else {
             t.channels[row]
         };
+        Ok((
+            h,
+            model
+                .as_ref()
+                .map(|m| m.model.transfer(s, row, input.index())),
+        ))
+    })?;
+    write_text(csv, &text)
+}
+
+/// The CSV of `frf`: each of the band's log-spaced frequencies f [Hz] with the exact transfer
+/// and, where `at` gives one, the model's (`at(s)` at s = 2 pi i f).
+fn frf_csv(
+    band: &Band,
+    at: impl Fn(
+        num_complex::Complex64,
+    ) -> Result<(num_complex::Complex64, Option<num_complex::Complex64>), Failure>,
+) -> Result<String, Failure> {
+    let Band {
+        f_min,
+        f_max,
+        points: n,
+    } = *band;
+    let mut text = String::new();
+    let mut with_model = false;
+    for j in 0..n {
+        let f = f_min * (f_max / f_min).powf(j as f64 / (n - 1) as f64);
+        let (h, hm) = at(num_complex::Complex64::new(
+            0.0,
+            2.0 * std::f64::consts::PI * f,
+        ))?;
         text.push_str(&format!("{f:e},{:e},{:e}", h.re, h.im));
-        if let Some(m) = &model {
-            let hm = m.model.transfer(s, row, input.index());
+        if let Some(hm) = hm {
+            with_model = true;
             text.push_str(&format!(",{:e},{:e}", hm.re, hm.im));
         }
         text.push('\n');
     }
-    write_text(csv, &text)
+    let header = if with_model {
+        "f_hz,exact_re,exact_im,model_re,model_im\n"
+    } else {
+        "f_hz,exact_re,exact_im\n"
+    };
+    Ok(format!("{header}{text}"))
 }
 
 /// `text` into the file `path`, or on standard output.
@@ -828,29 +853,12 @@ fn frf_train(
     } else {
         None
     };
-    let mut text = String::from("f_hz,exact_re,exact_im");
-    if model.is_some() {
-        text.push_str(",model_re,model_im");
-    }
-    text.push('\n');
-    let Band {
-        f_min,
-        f_max,
-        points: n,
-    } = band;
-    for j in 0..n {
-        let f = f_min * (f_max / f_min).powf(j as f64 / (n - 1) as f64);
-        let s = num_complex::Complex64::new(0.0, 2.0 * std::f64::consts::PI * f);
+    let text = frf_csv(&band, |s| {
         let h = train
             .transfer(&p, s, &[channels[row].0], &[inputs[col].0])
             .or_else(|e| fail(e.to_string()))?[(0, 0)];
-        text.push_str(&format!("{f:e},{:e},{:e}", h.re, h.im));
-        if let Some(m) = &model {
-            let hm = m.model.transfer(s, row, col);
-            text.push_str(&format!(",{:e},{:e}", hm.re, hm.im));
-        }
-        text.push('\n');
-    }
+        Ok((h, model.as_ref().map(|m| m.model.transfer(s, row, col))))
+    })?;
     write_text(csv, &text)
 }
 
