@@ -153,14 +153,14 @@ fn train(name: &str) -> trackvehicle::model::train::Train {
     trackvehicle::model::train::Train::new(&c)
 }
 
-/// The general vehicle (issue 10): every zero with its count for the coach and the freight
-/// wagon, and one exact step of the coach's free response with every channel.
+/// The general vehicle (issue 10): every zero with its count for the coach, the freight
+/// wagon and four coaches (from its coach's, train/coupled.rs), and one exact step of the coach's free response with every channel.
 fn trains(c: &mut Criterion) {
     use trackvehicle::model::train::TrainResponse;
     let p = Params::default();
     let mut g = c.benchmark_group("train");
     g.sample_size(10);
-    for name in ["coach", "freight"] {
+    for name in ["coach", "freight", "train4"] {
         let t = train(name);
         g.bench_function(format!("spectrum, {name}"), |b| {
             b.iter(|| t.spectrum(black_box(&p)).unwrap())

@@ -337,6 +337,7 @@ impl TrackVehicle {
             match &s.selection {
                 VehicleSelection::FromRigidTrack => "continued from the rigid track".to_string(),
                 VehicleSelection::LeastDamped { reason } => format!("= the eight least damped ({reason})"),
+                VehicleSelection::FromVehicles => "continued from its vehicles".to_string(),
             }
         );
         for m in &s.modes {

@@ -486,8 +486,9 @@ fn two_distant_coaches_have_the_single_coachs_spectrum_twice() {
 /// The four-coach train (16 wheels, 40 degrees of freedom, clusters of four near-equal roots
 /// and the deflated determinant far below the smallest double): every zero of the region found
 /// and counted, conjugate-closed, each one's vector a null vector of the characteristic matrix
-/// (plugged back), 80 vehicle modes, and each coach's carbody bounce and pitch four times within
-/// 1e-3 of the single coach's (the coaches, 26 m apart, feel each other only through the rail).
+/// (plugged back), no zero taken twice, 80 vehicle modes (the coach's, from its rigid-track
+/// modes, four times), and each coach's carbody bounce and pitch four times within 1e-3 of the
+/// single coach's (the coaches, 26 m apart, feel each other only through the rail).
 #[test]
 fn the_four_coach_train_has_every_zero_of_its_region() {
     let p = Params::default();
@@ -517,6 +518,33 @@ fn the_four_coach_train_has_every_zero_of_its_region() {
     // first member: the run's spread bounds the residual of the others (measured 2.9e-11, in
     // the wheelsets' cluster of eight near 39.7 Hz; isolated zeros 1e-15).
     assert!(worst < 1e-10, "residual {worst:e}");
+    // No zero is one found twice: a zero listed k times (within 1e-9 relative) has a
+    // k-dimensional null space (its k-th smallest singular value at rounding). Listed twice
+    // yet simple, it would hide a missing member from the count, which sees only the total:
+    // the subdivision's cluster polish once took the member at 250.02725040 i twice (2.6e-11
+    // apart, the second singular value there 6.5e-11) and missed 250.02725012 i. Measured:
+    // the doubles at 249.43 i and 256.31 i, 1e-16 apart, have two singular values below 1e-15,
+    // the next 1e-5; the wheelsets' triples at 71.73 i three below 7e-14.
+    for m in s.modes.iter().filter(|m| m.w.im > 0.0) {
+        let k = s
+            .modes
+            .iter()
+            .filter(|o| (o.w - m.w).norm() <= 1e-9 * m.w.norm())
+            .count();
+        let a = train.characteristic_matrix(&p, m.w).expect("formed");
+        let mut sv: Vec<f64> = a.singular_values().iter().copied().collect();
+        sv.sort_by(f64::total_cmp);
+        let kth = sv[k - 1] / sv[sv.len() - 1];
+        assert!(
+            kth < 1e-12,
+            "{} listed {k} times: singular value {k} is {kth:e}",
+            m.w
+        );
+    }
+    assert!(
+        s.from_vehicles,
+        "the vehicle modes continued from the coach's"
+    );
     let single = Train::new(&config("coach")).spectrum(&p).expect("solved");
     for m in single
         .modes

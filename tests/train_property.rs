@@ -154,6 +154,98 @@ proptest! {
     }
 }
 
+/// Two coaches (the first two of configs/train4.json, `gap` metres further apart), every
+/// number of each scaled by its own factor, on the default track up to half its v_cr: two
+/// different parts, solved from their own spectra (train/coupled.rs). (With the track scaled
+/// too and up to 0.9 v_cr, sets exist where the count finds more zeros than the search: see
+/// `a_pair_on_a_heavy_soft_track_keeps_every_zero`.)
+fn pairs(track: bool, v_max: f64) -> impl Strategy<Value = (TrainConfig, Params)> {
+    let c = config("train4");
+    let mut two = c.clone();
+    two.vehicles.truncate(2);
+    let (nm, ne) = counts(&two);
+    let (lo, hi): (f64, f64) = if track {
+        (0.3, 3.0)
+    } else {
+        (1.0, 1.0 + 1e-12)
+    };
+    (
+        factors(nm, 0.5, 2.0),
+        factors(ne, 0.3, 3.0),
+        (factors(3, lo.max(0.5), hi.min(2.0)), factors(3, lo, hi)),
+        0.0f64..v_max,
+        0.0f64..30.0,
+    )
+        .prop_map(move |(m, e, (t1, t2), v, gap)| {
+            let track: Vec<f64> = t1.into_iter().chain(t2).collect();
+            let mut two = two.clone();
+            two.vehicles[1].position -= gap;
+            scaled(&two, &m, &e, &track, v)
+        })
+}
+
+/// Trains of two different coaches: every zero found and counted, none taken twice (a
+/// zero listed k times has k singular values of the characteristic matrix at rounding),
+/// and the vehicle modes those of the two coaches.
+fn pair_solves(c: &TrainConfig, p: &Params) -> Result<(), TestCaseError> {
+    solves(c, p)?;
+    let train = Train::new(c);
+    let s = train
+        .spectrum(p)
+        .map_err(|e| TestCaseError::fail(e.to_string()))?;
+    for m in s.modes.iter().filter(|m| m.w.im >= 0.0) {
+        let k = s
+            .modes
+            .iter()
+            .filter(|o| (o.w - m.w).norm() <= 1e-9 * m.w.norm())
+            .count();
+        let a = train
+            .characteristic_matrix(p, m.w)
+            .map_err(|e| TestCaseError::fail(e.to_string()))?;
+        let mut sv: Vec<f64> = a.singular_values().iter().copied().collect();
+        sv.sort_by(f64::total_cmp);
+        let kth = sv[k - 1] / sv[sv.len() - 1];
+        prop_assert!(
+            kth < 1e-11,
+            "{} listed {} times: singular value {} is {:e}",
+            m.w,
+            k,
+            k,
+            kth
+        );
+    }
+    if s.from_vehicles {
+        let vehicle = s
+            .modes
+            .iter()
+            .filter(|m| m.kind == trackvehicle::model::ModeKind::Vehicle)
+            .count();
+        prop_assert_eq!(vehicle, 2 * train.dofs.len());
+    }
+    Ok(())
+}
+
+proptest! {
+    #![proptest_config(runner(24))]
+
+    #[test]
+    fn every_zero_of_two_different_coaches_is_found_once((c, p) in pairs(false, 0.5)) {
+        pair_solves(&c, &p)?;
+    }
+
+    /// Known to fail (issue 10 open): with the track scaled as well and up to 0.9 v_cr, the
+    /// first failing set (shrunk: rho 1.33, A 1.8, s 0.45, k 2.3 times the defaults, 106 m/s)
+    /// has 166 zeros by the count and 158 found, by the search from the vehicles and by the
+    /// search from nothing alike (the subdivision's cell budget runs out).
+    #[test]
+    #[ignore = "known failure: the subdivision misses zeros the count finds"]
+    fn every_zero_of_two_different_coaches_on_any_track_is_found_once(
+        (c, p) in pairs(true, 0.9)
+    ) {
+        pair_solves(&c, &p)?;
+    }
+}
+
 /// The set that lost 8 of the freight wagon's 20 zeros.
 #[test]
 fn the_freight_wagon_with_track_i_one_percent_up_keeps_every_zero() {

@@ -70,6 +70,8 @@ struct Contour<'a> {
     g: &'a dyn Fn(C64) -> Result<Scaled, ModelError>,
     branch_points: Vec<C64>,
     max_segment: f64,
+    /// Every sample taken, with ln |g| there, where asked for ([`zeros_near_boundary`]).
+    samples: Option<std::cell::RefCell<Vec<(C64, f64)>>>,
 }
 
 impl Contour<'_> {
@@ -86,7 +88,17 @@ impl Contour<'_> {
             g,
             branch_points,
             max_segment,
+            samples: None,
         }
+    }
+
+    /// g at w, logged where samples are asked for.
+    fn sample(&self, w: C64) -> Result<Scaled, ModelError> {
+        let v = (self.g)(w)?;
+        if let Some(log) = &self.samples {
+            log.borrow_mut().push((w, v.log_modulus));
+        }
+        Ok(v)
     }
 
     /// Distance from the segment [a, b] to the nearest branch point.
@@ -107,10 +119,10 @@ impl Contour<'_> {
             let (a, b) = (pair[0], pair[1]);
             let pieces = ((b - a).norm() / self.max_segment).ceil().max(2.0) as usize;
             let mut za = a;
-            let mut ga = (self.g)(a)?;
+            let mut ga = self.sample(a)?;
             for k in 1..=pieces {
                 let zb = a + (b - a) * (k as f64 / pieces as f64);
-                let gb = (self.g)(zb)?;
+                let gb = self.sample(zb)?;
                 total += self.segment(za, zb, ga, gb, 0)?;
                 za = zb;
                 ga = gb;
@@ -128,7 +140,7 @@ impl Contour<'_> {
         depth: u32,
     ) -> Result<f64, ModelError> {
         let m = 0.5 * (a + b);
-        let gm = (self.g)(m)?;
+        let gm = self.sample(m)?;
         let (phase1, modulus1) = gm.change_from(ga);
         let (phase2, modulus2) = gb.change_from(gm);
         let smooth = phase1.abs() <= MAX_PHASE_STEP
@@ -168,6 +180,83 @@ pub(crate) fn remaining_in_region<S: Characteristic>(
         });
     }
     Ok(rounded as i64)
+}
+
+/// Zeros near the region's boundary: Newton on the deflated determinant from each local
+/// minimum of |g| along the boundary's edges, sampled as the count samples them (the samples
+/// crowd where the phase turns fast, next to a zero just inside). A train's rail modes, which
+/// no part alone has, lie within a few 1/s of the region's side along the cut, where the
+/// subdivision's cells are held small by the branch points' rule and the subdivision is
+/// slowest. Each returned zero is a converged zero inside the region and not yet known (with
+/// its conjugate); whether any is still missing is for the count to say.
+pub(crate) fn zeros_near_boundary<S: Characteristic>(
+    sys: &S,
+    region: &SearchRegion,
+    cut: &Cut,
+    known: &[C64],
+) -> Result<Vec<C64>, ModelError> {
+    let g = |w: C64| deflated(sys, known, w);
+    let mut contour = Contour::new(&g, cut, MAX_SEGMENT);
+    contour.samples = Some(Default::default());
+    let path = region.upper_boundary();
+    contour.phase_change(&path)?;
+    let samples = contour.samples.take().unwrap_or_default().into_inner();
+    let mut found: Vec<C64> = Vec::new();
+    for edge in path.windows(2) {
+        let (a, b) = (edge[0], edge[1]);
+        // The edges are horizontal or vertical: a sample on one shares its coordinate exactly.
+        let vertical = a.re == b.re;
+        let mut on: Vec<(f64, C64, f64)> = samples
+            .iter()
+            .filter(|(w, _)| {
+                let (lo, hi) = if vertical { (a.im, b.im) } else { (a.re, b.re) };
+                let t = if vertical { w.im } else { w.re };
+                let fixed = if vertical { w.re == a.re } else { w.im == a.im };
+                fixed && t >= lo.min(hi) && t <= lo.max(hi)
+            })
+            .map(|&(w, l)| (if vertical { w.im } else { w.re }, w, l))
+            .collect();
+        on.sort_by(|x, y| x.0.total_cmp(&y.0));
+        on.dedup_by(|x, y| x.0 == y.0);
+        for k in 1..on.len().saturating_sub(1) {
+            if !(on[k].2 < on[k - 1].2 && on[k].2 < on[k + 1].2) {
+                continue;
+            }
+            let all: Vec<C64> = known.iter().chain(found.iter()).copied().collect();
+            let Some(w) = newton_deflated(sys, &all, on[k].1, NEAR_BOUNDARY_STEPS) else {
+                continue;
+            };
+            if region.contains(w) && all.iter().all(|r| (r - w).norm() > 1e-9 * w.norm()) {
+                if w.im.abs() <= 1e-9 * w.norm() {
+                    found.push(C64::new(w.re, 0.0));
+                } else {
+                    found.push(w);
+                    found.push(w.conj());
+                }
+            }
+        }
+    }
+    Ok(found)
+}
+
+/// The number of zeros of det M / prod (w - known) in the square of half-width `half` about
+/// `centre` (its winding number).
+pub(crate) fn zeros_in_square<S: Characteristic>(
+    sys: &S,
+    cut: &Cut,
+    centre: C64,
+    half: f64,
+    known: &[C64],
+) -> Result<i64, ModelError> {
+    let g = |w: C64| deflated(sys, known, w);
+    let contour = Contour::new(&g, cut, half);
+    let cell = [
+        centre.re - half,
+        centre.re + half,
+        centre.im - half,
+        centre.im + half,
+    ];
+    winding_in_cell(cell, &contour)
 }
 
 /// Winding number around a rectangle [x0, x1] x [y0, y1] (full contour).
@@ -223,7 +312,7 @@ pub(crate) fn find_missing<S: Characteristic>(
         let centre = C64::new(0.5 * (x0 + x1), 0.5 * (y0 + y1).max(0.0));
         let size = (x1 - x0).max(y1 - y0);
         if n == 1 || size < 20.0 {
-            if let Some(w) = newton_deflated(sys, &all, centre) {
+            if let Some(w) = newton_deflated(sys, &all, centre, 60) {
                 let pad = 0.05 * size;
                 let inside =
                     w.re >= x0 - pad && w.re <= x1 + pad && w.im >= y0 - pad && w.im <= y1 + pad;
@@ -289,14 +378,20 @@ pub(crate) fn find_missing<S: Characteristic>(
     Ok(found)
 }
 
-/// Newton on det M / prod(w - known) from `start`; `None` if it does not converge. Converged
+/// Newton on det M / prod(w - known) from `start`, at most `steps` steps; `None` if it does not
+/// converge. Converged
 /// when a step is below 1e-15 relative, or below [`NOISE_FLOOR`] and no longer shrinking (the
 /// rounding of the determinant reached: a freight wagon's carbody pitch with track.I 1 % above
 /// the default cycled at 5e-15 to 8e-15 relative for sixty steps and was lost).
-fn newton_deflated<S: Characteristic>(sys: &S, known: &[C64], start: C64) -> Option<C64> {
+fn newton_deflated<S: Characteristic>(
+    sys: &S,
+    known: &[C64],
+    start: C64,
+    steps: usize,
+) -> Option<C64> {
     let mut w = start;
     let mut last = f64::INFINITY;
-    for _ in 0..60 {
+    for _ in 0..steps {
         let ratio = newton_ratio(sys, w).ok()?;
         let repulsion: C64 = known.iter().map(|r| 1.0 / (w - r)).sum();
         let step = ratio / (1.0 - ratio * repulsion);
@@ -312,6 +407,10 @@ fn newton_deflated<S: Characteristic>(sys: &S, known: &[C64], start: C64) -> Opt
     }
     None
 }
+
+/// Newton steps from a minimum along the boundary: from next to a zero it converges in a few;
+/// a minimum that is no zero's is given up early.
+const NEAR_BOUNDARY_STEPS: usize = 12;
 
 /// Relative Newton step below which a step that no longer shrinks (by at least a factor of
 /// four: quadratic convergence would square it) is the determinant's rounding, not progress.

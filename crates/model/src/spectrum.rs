@@ -124,6 +124,10 @@ pub enum VehicleSelection {
     /// The continuation left the principal sheet (near and above the critical velocity a
     /// vehicle mode's path runs into the cut): the eight least damped zeros are taken instead.
     LeastDamped { reason: String },
+    /// A train whose parts feel each other only through the rail: each part's vehicle modes
+    /// (by that part's own rule), each resolved into the cluster its copies in the train split
+    /// into (train/coupled.rs).
+    FromVehicles,
 }
 
 impl SearchRegion {
@@ -242,9 +246,7 @@ pub(crate) struct Zeros {
 /// the vehicle modes continued from the rigid track, then every other zero the argument
 /// principle says the region holds, until the count and the zeros found agree.
 pub(crate) fn find_zeros<S: Characteristic>(sys: &S) -> Result<Zeros, ModelError> {
-    let cut = sys.beam().cut();
-    let region = SearchRegion::new(&cut);
-    let vehicle_count = sys.rigid_track_eigenvalues().len();
+    let region = SearchRegion::new(&sys.beam().cut());
     // Newton on the determinant from each rigid-track eigenvalue (the wagon), else whole
     // clusters by successive linear problems (identical bogies and coaches).
     let followed = follow_from_rigid_track(sys, &region).or_else(|e| match e {
@@ -260,11 +262,25 @@ pub(crate) fn find_zeros<S: Characteristic>(sys: &S) -> Result<Zeros, ModelError
         }
         Err(e) => return Err(e),
     };
-    let mut zeros: Vec<(C64, ModeKind)> = vehicle.iter().map(|w| (*w, ModeKind::Vehicle)).collect();
+    let zeros: Vec<(C64, ModeKind)> = vehicle.iter().map(|w| (*w, ModeKind::Vehicle)).collect();
+    complete(sys, zeros, selection)
+}
+
+/// The rest of [`find_zeros`] from zeros already known (with their kinds): every other zero
+/// the argument principle says the region holds, until the count and the zeros found agree;
+/// where the vehicle modes are not identified (`LeastDamped`), the least damped marked.
+pub(crate) fn complete<S: Characteristic>(
+    sys: &S,
+    mut zeros: Vec<(C64, ModeKind)>,
+    selection: VehicleSelection,
+) -> Result<Zeros, ModelError> {
+    let cut = sys.beam().cut();
+    let region = SearchRegion::new(&cut);
+    let vehicle_count = sys.rigid_track_eigenvalues().len();
     // The count is repeated with every new zero deflated; a negative remainder means an
     // earlier count missed a 2 pi turn, so the contour is sampled four times finer.
-    let mut count = vehicle.len() as i64;
-    let mut max_segment = if vehicle.is_empty() {
+    let mut count = zeros.len() as i64;
+    let mut max_segment = if zeros.is_empty() {
         0.2 * MAX_SEGMENT
     } else {
         MAX_SEGMENT

@@ -23,6 +23,7 @@ use crate::error::ModelError;
 use crate::params::Params;
 use crate::system::Characteristic;
 
+mod coupled;
 pub mod forced;
 pub mod response;
 pub use forced::{TrainForced, TrainInput};
@@ -260,8 +261,11 @@ pub struct TrainSpectrum {
     /// The argument principle's count of the zeros in the region (equal to `modes.len()`).
     pub count: usize,
     pub critical_velocity: f64,
-    /// Whether the vehicle modes were continued from the rigid track (else: the least damped).
+    /// Whether the vehicle modes were continued from the rigid track.
     pub from_rigid_track: bool,
+    /// Whether they are those of its parts (vehicles) alone, each resolved into the cluster
+    /// its copies split into (train/coupled.rs). Neither: the least damped.
+    pub from_vehicles: bool,
     /// The region searched and counted.
     pub region: crate::spectrum::SearchRegion,
 }
@@ -458,6 +462,20 @@ impl Train {
         beam: &MovingBeam,
         w: num_complex::Complex64,
     ) -> Result<num_complex::Complex64, ModelError> {
+        match self.schur_on(beam, w)? {
+            Some((det_p, d)) => Ok(det_p * d.determinant()),
+            None => Ok(self.matrix_on(beam, w)?.determinant()),
+        }
+    }
+
+    /// det P and the Schur complement D - R P^-1 Q onto the contacts of [`Train::det_on`]
+    /// (its unknowns each wheel's F / s_H,ref, front first); None where a part's P is singular
+    /// to rounding. Its zeros, where P is regular, are the characteristic matrix's.
+    fn schur_on(
+        &self,
+        beam: &MovingBeam,
+        w: num_complex::Complex64,
+    ) -> Result<Option<(num_complex::Complex64, DMatrix<num_complex::Complex64>)>, ModelError> {
         use num_complex::Complex64 as C64;
         let m = self.wheels.len();
         let factored = beam.factor(w)?;
@@ -491,7 +509,7 @@ impl Train {
             // (NaN pivots fail the test too.)
             let regular = smallest > 1e-10 * largest;
             if !regular {
-                return Ok(self.matrix_on(beam, w)?.determinant());
+                return Ok(None);
             }
             det *= block_det;
             if wheels.is_empty() {
@@ -522,7 +540,7 @@ impl Train {
                 let _ = r;
             }
         }
-        Ok(det * d.determinant())
+        Ok(Some((det, d)))
     }
 
     fn add(&mut self, name: String, inertia: f64, gravity_mass: f64) -> usize {
@@ -709,7 +727,13 @@ impl Train {
             beam: MovingBeam::new(p),
             cache: Default::default(),
         };
-        let z = crate::spectrum::find_zeros(&sys).map_err(|e| match e {
+        // A train of several parts from its parts' spectra (train/coupled.rs), one part alone.
+        let z = if self.blocks.len() > 1 {
+            self.zeros_from_parts(&sys)
+        } else {
+            crate::spectrum::find_zeros(&sys)
+        };
+        let z = z.map_err(|e| match e {
             ModelError::TooFewVehicleModes { detail, .. } => ModelError::TrainSpectrum {
                 reason: format!(
                     "the continuation of its {} rigid-track eigenvalues failed ({detail})",
@@ -750,6 +774,7 @@ impl Train {
             count: modes.len(),
             modes,
             from_rigid_track: z.selection == crate::spectrum::VehicleSelection::FromRigidTrack,
+            from_vehicles: z.selection == crate::spectrum::VehicleSelection::FromVehicles,
             region: z.region,
         })
     }

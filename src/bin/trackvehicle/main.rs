@@ -392,6 +392,10 @@ fn general_modes(arg: &ParamsArg, c: &TrainConfig, json: bool) -> Result<(), Fai
     let ratio = |w: num_complex::Complex64| -w.re / w.norm();
     let rule = if spectrum.from_rigid_track {
         "continued from the rigid track".to_string()
+    } else if spectrum.from_vehicles {
+        "continued from its vehicles, each from the rigid track, into the clusters their copies \
+         split into"
+            .to_string()
     } else {
         format!(
             "the {} least damped (the continuation from the rigid track does not start from \
@@ -481,6 +485,7 @@ fn modes_json(spectrum: &Spectrum, statics: &StaticSolution) -> String {
     let selection = match &spectrum.selection {
         VehicleSelection::FromRigidTrack => "continued from the rigid track".to_string(),
         VehicleSelection::LeastDamped { reason } => format!("eight least damped ({reason})"),
+        VehicleSelection::FromVehicles => "continued from its vehicles".to_string(),
     };
     let value = serde_json::json!({
         "critical_velocity": spectrum.critical_velocity,
@@ -524,6 +529,7 @@ fn modes_text(p: &Params, spectrum: &Spectrum, statics: &StaticSolution) -> Stri
             VehicleSelection::FromRigidTrack => "continued from the rigid track".to_string(),
             VehicleSelection::LeastDamped { reason } =>
                 format!("= the eight least damped ({reason})"),
+            VehicleSelection::FromVehicles => "continued from its vehicles".to_string(),
         }
     );
     s += "        Re w [1/s]          Im w [1/s]     f [Hz]   damping   kind\n";
