@@ -155,10 +155,8 @@ proptest! {
 }
 
 /// Two coaches (the first two of configs/train4.json, `gap` metres further apart), every
-/// number of each scaled by its own factor, on the default track up to half its v_cr: two
-/// different parts, solved from their own spectra (train/coupled.rs). (With the track scaled
-/// too and up to 0.9 v_cr, sets exist where the count finds more zeros than the search: see
-/// `a_pair_on_a_heavy_soft_track_keeps_every_zero`.)
+/// number of each scaled by its own factor, up to `v_max` of v_cr: two different parts, solved from their own spectra (train/coupled.rs); with `track`, the track
+/// scaled as well (the ranges of the single vehicles' sets).
 fn pairs(track: bool, v_max: f64) -> impl Strategy<Value = (TrainConfig, Params)> {
     let c = config("train4");
     let mut two = c.clone();
@@ -233,12 +231,11 @@ proptest! {
         pair_solves(&c, &p)?;
     }
 
-    /// Known to fail (issue 10 open): with the track scaled as well and up to 0.9 v_cr, the
-    /// first failing set (shrunk: rho 1.33, A 1.8, s 0.45, k 2.3 times the defaults, 106 m/s)
-    /// has 166 zeros by the count and 158 found, by the search from the vehicles and by the
-    /// search from nothing alike (the subdivision's cell budget runs out).
+    /// With the track scaled as well and up to 0.9 v_cr. Found failing before the count's
+    /// refinement for a search that finds nothing (spectrum.rs): the shrunk set (rho 1.33,
+    /// A 1.8, s 0.45, k 2.3 times the defaults, 106 m/s) had 166 zeros by the count at its
+    /// coarsest sampling and 158 found; every finer sampling counts 158.
     #[test]
-    #[ignore = "known failure: the subdivision misses zeros the count finds"]
     fn every_zero_of_two_different_coaches_on_any_track_is_found_once(
         (c, p) in pairs(true, 0.9)
     ) {

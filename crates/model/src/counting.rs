@@ -40,7 +40,8 @@ impl Scaled {
 
 /// det M(w) / prod (w - w_j) over known zeros.
 fn deflated<S: Characteristic>(sys: &S, known: &[C64], w: C64) -> Result<Scaled, ModelError> {
-    let mut d = Scaled::of(sys.det(w)?);
+    let (unit, log_modulus) = sys.det_scaled(w)?;
+    let mut d = Scaled { unit, log_modulus };
     for r in known {
         let q = Scaled::of(w - r);
         d.unit *= q.unit.conj();
@@ -195,11 +196,37 @@ pub(crate) fn zeros_near_boundary<S: Characteristic>(
     cut: &Cut,
     known: &[C64],
 ) -> Result<Vec<C64>, ModelError> {
+    zeros_along(sys, region, cut, known, &region.upper_boundary())
+}
+
+/// As [`zeros_near_boundary`], from the minima along the vertical line `offset` 1/s inside the
+/// region's side along the cut, from the real axis to the top: for the rail modes a little
+/// further in (four coaches: 0.65 to 2.8 1/s), which the boundary's minima miss.
+pub(crate) fn zeros_near_line<S: Characteristic>(
+    sys: &S,
+    region: &SearchRegion,
+    cut: &Cut,
+    known: &[C64],
+    offset: f64,
+) -> Result<Vec<C64>, ModelError> {
+    let x = region.re_left + offset;
+    let path = [C64::new(x, 0.0), C64::new(x, region.im_max)];
+    zeros_along(sys, region, cut, known, &path)
+}
+
+/// Newton from each local minimum of the deflated determinant's modulus along the polyline
+/// `path` (horizontal and vertical edges), sampled adaptively as the count samples.
+fn zeros_along<S: Characteristic>(
+    sys: &S,
+    region: &SearchRegion,
+    cut: &Cut,
+    known: &[C64],
+    path: &[C64],
+) -> Result<Vec<C64>, ModelError> {
     let g = |w: C64| deflated(sys, known, w);
     let mut contour = Contour::new(&g, cut, MAX_SEGMENT);
     contour.samples = Some(Default::default());
-    let path = region.upper_boundary();
-    contour.phase_change(&path)?;
+    contour.phase_change(path)?;
     let samples = contour.samples.take().unwrap_or_default().into_inner();
     let mut found: Vec<C64> = Vec::new();
     for edge in path.windows(2) {
@@ -274,6 +301,10 @@ fn winding_in_cell(cell: [f64; 4], contour: &Contour) -> Result<i64, ModelError>
     Ok(rounded as i64)
 }
 
+/// The cells' bottom edges tried in turn [1/s]: where a nearly real pair of zeros puts one on
+/// the first (sixteen coaches: near -92.6 - 0.001i), the next.
+const BELOW_AXIS: [f64; 3] = [-1e-3, -3.7e-4, -2.3e-3];
+
 /// Locates the zeros the count says are missing: recursive subdivision of the upper half of
 /// the region by winding numbers of the deflated function, then Newton from the cell centre.
 /// Returns the new zeros (with their conjugates).
@@ -282,14 +313,34 @@ pub(crate) fn find_missing<S: Characteristic>(
     region: &SearchRegion,
     cut: &Cut,
     known: &[C64],
+    remaining: i64,
+) -> Result<Vec<C64>, ModelError> {
+    let mut result = Err(ModelError::CountFailed {
+        reason: "no cells".into(),
+    });
+    for below in BELOW_AXIS {
+        result = find_missing_below(sys, region, cut, known, remaining, below);
+        if !matches!(result, Err(ModelError::CountFailed { .. })) {
+            break;
+        }
+    }
+    result
+}
+
+fn find_missing_below<S: Characteristic>(
+    sys: &S,
+    region: &SearchRegion,
+    cut: &Cut,
+    known: &[C64],
     mut remaining: i64,
+    below: f64,
 ) -> Result<Vec<C64>, ModelError> {
     let mut found: Vec<C64> = Vec::new();
     let mut cells: Vec<([f64; 4], i64)> = Vec::new();
     {
         let g = |w: C64| deflated(sys, known, w);
         let contour = Contour::new(&g, cut, MAX_SEGMENT);
-        for cell in region.upper_cells() {
+        for cell in region.upper_cells(below) {
             let n = winding_in_cell(cell, &contour)?;
             if n > 0 {
                 cells.push((cell, n));

@@ -175,10 +175,9 @@ impl SearchRegion {
         path
     }
 
-    /// Rectangles covering the upper half of the region (bottom edges just below the real axis,
-    /// so that real zeros lie inside).
-    pub(crate) fn upper_cells(&self) -> Vec<[f64; 4]> {
-        let below = -1e-3;
+    /// Rectangles covering the upper half of the region, their bottom edges `below` (< 0) just
+    /// below the real axis, so that real zeros lie inside.
+    pub(crate) fn upper_cells(&self, below: f64) -> Vec<[f64; 4]> {
         let mut cells = vec![[self.re_left, self.re_right, below, self.im_max]];
         if let Some(ch) = self.channel {
             cells.push([ch.re_left, self.re_left, below, ch.half_height]);
@@ -302,9 +301,16 @@ pub(crate) fn complete<S: Characteristic>(
                 found: known.len(),
             });
         }
-        for w in find_missing(sys, &region, &cut, &known, remaining)? {
-            zeros.push((w, ModeKind::Track));
+        let found = find_missing(sys, &region, &cut, &known, remaining)?;
+        // Zeros the count says are there but the search cannot find: the count may have missed
+        // turns of the phase as it can the other way (two coaches on a soft, heavy track: 8
+        // counted at the coarsest sampling, 0 at every finer one), so it is repeated four times
+        // finer before the search gives up.
+        if found.is_empty() && max_segment > MAX_SEGMENT / 64.0 {
+            max_segment /= 4.0;
+            continue;
         }
+        zeros.extend(found.into_iter().map(|w| (w, ModeKind::Track)));
     }
     if let VehicleSelection::LeastDamped { reason } = &selection {
         if sys.needs_every_vehicle_mode() || zeros.len() >= vehicle_count {

@@ -89,6 +89,23 @@ impl WheelGreens {
 /// same code.
 pub trait Characteristic: Sized {
     fn det(&self, w: C64) -> Result<C64, ModelError>;
+    /// det as a unit phase factor and the logarithm of its modulus: a long train's determinant
+    /// leaves the range of doubles (sixteen coaches' vehicle blocks alone reach 1e-330 near
+    /// the real axis), its phase and its ratios do not.
+    fn det_scaled(&self, w: C64) -> Result<(C64, f64), ModelError> {
+        let d = self.det(w)?;
+        let r = d.norm();
+        Ok((d / r, r.ln()))
+    }
+    /// The Newton ratio det / det' (forward difference with relative step 1e-8, far below the
+    /// 1e-6 relative spacing of the nearly coincident wheelset modes; its error slows Newton's
+    /// last digits only, not the point it converges to).
+    fn newton_ratio(&self, w: C64) -> Result<C64, ModelError> {
+        let f0 = self.det(w)?;
+        let h = 1e-8 * w.norm().max(1.0);
+        let fp = self.det(w + h)?;
+        Ok(f0 * h / (fp - f0))
+    }
     fn stiffened(&self, epsilon: f64) -> Self;
     fn rigid_track_eigenvalues(&self) -> Vec<C64>;
     fn beam(&self) -> &MovingBeam;

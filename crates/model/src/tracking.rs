@@ -26,17 +26,9 @@ const STEP_TOL: f64 = 1e-8;
 /// Two zeros closer than this (relative) are predicted as a pair.
 const PAIR_DISTANCE: f64 = 1e-2;
 
-/// The Newton ratio det M / det M' (forward difference with relative step 1e-8, far below the
-/// 1e-6 relative spacing of the nearly coincident wheelset modes; its error slows Newton's last
-/// digits only, not the point it converges to).
+/// The Newton ratio det M / det M' ([`Characteristic::newton_ratio`]).
 pub(crate) fn newton_ratio<S: Characteristic>(sys: &S, w: C64) -> Result<C64, ModelError> {
-    newton_ratio_with(sys, w, sys.det(w)?)
-}
-
-fn newton_ratio_with<S: Characteristic>(sys: &S, w: C64, f0: C64) -> Result<C64, ModelError> {
-    let h = 1e-8 * w.norm().max(1.0);
-    let fp = sys.det(w + h)?;
-    Ok(f0 * h / (fp - f0))
+    sys.newton_ratio(w)
 }
 
 /// Corrects the zeros with Im w >= 0 (their conjugates follow; real zeros stay real) until

@@ -153,6 +153,18 @@ fn smallest_singular_vectors(
         .collect()
 }
 
+/// det a as a unit phase and the logarithm of its modulus, from its LU factors.
+fn log_det(a: DMatrix<num_complex::Complex64>) -> (num_complex::Complex64, f64) {
+    let lu = a.lu();
+    let mut unit: num_complex::Complex64 = lu.p().determinant();
+    let mut log_modulus = 0.0;
+    for x in lu.u().diagonal().iter() {
+        unit *= x / x.norm();
+        log_modulus += x.norm().ln();
+    }
+    (unit, log_modulus)
+}
+
 /// The frequency scale of the characteristic matrix's vehicle rows [1/s].
 const W_REF: f64 = 1000.0;
 
@@ -163,22 +175,50 @@ pub struct TrainSystem<'a> {
     beam: MovingBeam,
     /// The determinant's values by frequency: the search counts along the same boundary in
     /// every round and bisects at the same midpoints, so most samples recur.
-    cache: std::cell::RefCell<std::collections::HashMap<(u64, u64), num_complex::Complex64>>,
+    cache: std::cell::RefCell<std::collections::HashMap<(u64, u64), (num_complex::Complex64, f64)>>,
 }
 
 impl Characteristic for TrainSystem<'_> {
     fn det(&self, w: num_complex::Complex64) -> Result<num_complex::Complex64, ModelError> {
+        let (unit, log_modulus) = self.det_scaled(w)?;
+        Ok(unit * log_modulus.exp())
+    }
+    /// One vehicle: the dense determinant; several parts: det P det S with each factor's
+    /// modulus as a logarithm ([`Train::log_det_on`]).
+    fn det_scaled(
+        &self,
+        w: num_complex::Complex64,
+    ) -> Result<(num_complex::Complex64, f64), ModelError> {
         let key = (w.re.to_bits(), w.im.to_bits());
         if let Some(d) = self.cache.borrow().get(&key) {
             return Ok(*d);
         }
         let d = if self.train.schur_pays() {
-            self.train.det_on(&self.beam, w)?
+            self.train.log_det_on(&self.beam, w)?
         } else {
-            self.train.matrix_on(&self.beam, w)?.determinant()
+            let d = self.train.matrix_on(&self.beam, w)?.determinant();
+            let r = d.norm();
+            (d / r, r.ln())
         };
         self.cache.borrow_mut().insert(key, d);
         Ok(d)
+    }
+    /// As the default, from the scaled determinants' ratio where they are scaled (several
+    /// parts).
+    fn newton_ratio(
+        &self,
+        w: num_complex::Complex64,
+    ) -> Result<num_complex::Complex64, ModelError> {
+        let h = 1e-8 * w.norm().max(1.0);
+        if !self.train.schur_pays() {
+            let f0 = self.det(w)?;
+            let fp = self.det(w + h)?;
+            return Ok(f0 * h / (fp - f0));
+        }
+        let (u0, l0) = self.det_scaled(w)?;
+        let (up, lp) = self.det_scaled(w + h)?;
+        let q = up / u0 * (lp - l0).exp();
+        Ok(h / (q - 1.0))
     }
     fn stiffened(&self, epsilon: f64) -> Self {
         let mut beam = self.beam;
@@ -444,38 +484,50 @@ impl Train {
         blocks.into_iter().map(|b| (b.1, b.2)).collect()
     }
 
-    /// Whether the determinant is cheaper through the Schur complement ([`Train::det_on`]) than
+    /// Whether the determinant is cheaper through the Schur complement ([`Train::log_det_on`]) than
     /// dense: measured, a coach (one part, 14 unknowns) 20 against 12.5 us a determinant, four
     /// coaches (four parts, 56 unknowns) 70 against 234 us.
     fn schur_pays(&self) -> bool {
         self.blocks.len() > 1 || self.dofs.len() + self.wheels.len() > 30
     }
 
-    /// det of [`Train::matrix_on`] at w by the Schur complement onto the contacts: with the
+    /// det of [`Train::matrix_on`] at w (as a unit phase and the logarithm of its modulus) by
+    /// the Schur complement onto the contacts: with the
     /// vehicle rows P (block diagonal over the train's connected parts), the contact columns Q
     /// and rows R and the contact block D, det = det P det(D - R P^-1 Q), each part's P
     /// factored alone (a coach's 10 x 10 instead of the dense 14 x 14; four coaches' four
     /// 10 x 10 and one 16 x 16 instead of 56 x 56). Where a part's P is singular to rounding
     /// (the free vehicle's rigid-body modes at w = 0) the dense determinant is taken.
-    fn det_on(
+    pub(crate) fn log_det_on(
         &self,
         beam: &MovingBeam,
         w: num_complex::Complex64,
-    ) -> Result<num_complex::Complex64, ModelError> {
+    ) -> Result<(num_complex::Complex64, f64), ModelError> {
         match self.schur_on(beam, w)? {
-            Some((det_p, d)) => Ok(det_p * d.determinant()),
-            None => Ok(self.matrix_on(beam, w)?.determinant()),
+            Some(((unit, log_modulus), d)) => {
+                let (u, l) = log_det(d);
+                Ok((unit * u, log_modulus + l))
+            }
+            None => Ok(log_det(self.matrix_on(beam, w)?)),
         }
     }
 
-    /// det P and the Schur complement D - R P^-1 Q onto the contacts of [`Train::det_on`]
-    /// (its unknowns each wheel's F / s_H,ref, front first); None where a part's P is singular
-    /// to rounding. Its zeros, where P is regular, are the characteristic matrix's.
+    /// det P (as a unit phase and ln of its modulus) and the Schur complement D - R P^-1 Q onto
+    /// the contacts of [`Train::log_det_on`] (its unknowns each wheel's F / s_H,ref, front
+    /// first); None where a part's P is singular to rounding. Its zeros, where P is regular,
+    /// are the characteristic matrix's.
+    #[allow(clippy::type_complexity)]
     fn schur_on(
         &self,
         beam: &MovingBeam,
         w: num_complex::Complex64,
-    ) -> Result<Option<(num_complex::Complex64, DMatrix<num_complex::Complex64>)>, ModelError> {
+    ) -> Result<
+        Option<(
+            (num_complex::Complex64, f64),
+            DMatrix<num_complex::Complex64>,
+        )>,
+        ModelError,
+    > {
         use num_complex::Complex64 as C64;
         let m = self.wheels.len();
         let factored = beam.factor(w)?;
@@ -489,7 +541,7 @@ impl Train {
                 d[(j, k)] += factored.green_value(self.wheel_x[j] - self.wheel_x[k]) * s_ref;
             }
         }
-        let mut det = C64::new(1.0, 0.0);
+        let (mut unit, mut log_modulus) = (C64::new(1.0, 0.0), 0.0);
         for (dofs, wheels) in &self.blocks {
             let nb = dofs.len();
             let p = DMatrix::<C64>::from_fn(nb, nb, |a, b| {
@@ -511,7 +563,8 @@ impl Train {
             if !regular {
                 return Ok(None);
             }
-            det *= block_det;
+            unit *= block_det / block_det.norm();
+            log_modulus += block_det.norm().ln();
             if wheels.is_empty() {
                 continue;
             }
@@ -540,7 +593,7 @@ impl Train {
                 let _ = r;
             }
         }
-        Ok(Some((det, d)))
+        Ok(Some(((unit, log_modulus), d)))
     }
 
     fn add(&mut self, name: String, inertia: f64, gravity_mass: f64) -> usize {
@@ -750,9 +803,39 @@ impl Train {
         // space: its members get its independent vectors.
         let mut modes = Vec::with_capacity(zeros.len());
         let ws: Vec<_> = zeros.iter().map(|z| z.0).collect();
-        for run in repeated(&ws) {
+        // M(conj w) = conj M(w): a zero below the real axis takes its conjugate's vector,
+        // conjugated (eight coaches: half of 378 SVDs of 112 x 112, a third of the search).
+        let key = |w: num_complex::Complex64| (w.re.to_bits(), w.im.to_bits());
+        let mut upper = std::collections::HashMap::new();
+        let runs = repeated(&ws);
+        for run in runs.iter().filter(|r| ws[r.start].im >= 0.0) {
             let a = self.matrix_on(&sys.beam, ws[run.start])?;
-            let shapes = smallest_singular_vectors(a, run.len());
+            for (w, shape) in ws[run.clone()]
+                .iter()
+                .zip(smallest_singular_vectors(a, run.len()))
+            {
+                upper.insert(key(*w), shape);
+            }
+        }
+        for run in runs {
+            let conjugates: Option<Vec<Vec<num_complex::Complex64>>> = ws[run.clone()]
+                .iter()
+                .map(|w| {
+                    upper
+                        .get(&key(w.conj()))
+                        .map(|v| v.iter().map(|x| x.conj()).collect())
+                })
+                .collect();
+            let shapes = match conjugates {
+                Some(s) if ws[run.start].im < 0.0 => s,
+                _ if ws[run.start].im >= 0.0 => ws[run.clone()]
+                    .iter()
+                    .map(|w| upper[&key(*w)].clone())
+                    .collect(),
+                _ => {
+                    smallest_singular_vectors(self.matrix_on(&sys.beam, ws[run.start])?, run.len())
+                }
+            };
             for ((w, kind), shape) in zeros[run].iter().zip(shapes) {
                 let (dominant, share) = self.dominant(&shape);
                 modes.push(TrainMode {
@@ -953,7 +1036,8 @@ mod tests {
                 C64::new(0.0, 0.0),
             ] {
                 let dense = train.matrix_on(&beam, w).expect("formed").determinant();
-                let schur = train.det_on(&beam, w).expect("formed");
+                let (unit, log_modulus) = train.log_det_on(&beam, w).expect("formed");
+                let schur = unit * log_modulus.exp();
                 assert!(
                     (dense - schur).norm() <= 1e-11 * dense.norm(),
                     "{} at {w}: {dense:e} vs {schur:e}",

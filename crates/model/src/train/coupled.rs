@@ -4,7 +4,7 @@
 //!
 //! **Why it works.** Switch off the rail's coupling between the parts (B(X_j - X_k, w) = 0 for
 //! wheels j, k of different parts): the Schur complement S(w) of the characteristic matrix
-//! onto the contacts ([`Train::det_on`]) becomes block diagonal, one block per part, and its
+//! onto the contacts ([`Train::log_det_on`]) becomes block diagonal, one block per part, and its
 //! zeros are the union of the parts' own zeros, a part repeated r times giving r-fold zeros.
 //! Switched back on, each r-fold zero z splits into a cluster of r (by about the coupling,
 //! e^{-beta L} for parts L apart). To first order the members are z + delta for the eigenvalues
@@ -33,7 +33,9 @@ use num_complex::Complex64 as C64;
 
 use super::{Element, Train, TrainSystem};
 use crate::beam::MovingBeam;
-use crate::counting::{zeros_in_square, zeros_near_boundary};
+use crate::counting::{
+    remaining_in_region, zeros_in_square, zeros_near_boundary, zeros_near_line, MAX_SEGMENT,
+};
 use crate::error::ModelError;
 use crate::spectrum::{complete, find_zeros, ModeKind, SearchRegion, VehicleSelection, Zeros};
 use crate::system::Characteristic;
@@ -69,6 +71,9 @@ struct Seed {
 const SAME_ZERO: f64 = 1e-4;
 /// Rounds of [`zeros_near_boundary`] (four coaches: 34, 16, 6, then none).
 const BOUNDARY_ROUNDS: usize = 6;
+/// Distances from the region's side along the cut of the lines [`zeros_near_line`] searches
+/// [1/s].
+const LINE_OFFSETS: [f64; 4] = [0.7, 1.5, 3.0, 6.0];
 /// Members of a cluster closer than this (relative) with the same vector are one zero found
 /// twice.
 const DISTINCT: f64 = 1e-9;
@@ -158,6 +163,17 @@ impl Train {
             if near.is_empty() {
                 break;
             }
+            zeros.extend(near.into_iter().map(|w| (w, ModeKind::Track)));
+        }
+        // Those a little further in, from lines parallel to the side, while the count says
+        // any are missing.
+        for offset in LINE_OFFSETS {
+            let known: Vec<C64> = zeros.iter().map(|z| z.0).collect();
+            let cut = beam.cut();
+            if remaining_in_region(sys, &region, &cut, &known, MAX_SEGMENT)? <= 0 {
+                break;
+            }
+            let near = zeros_near_line(sys, &region, &cut, &known, offset)?;
             zeros.extend(near.into_iter().map(|w| (w, ModeKind::Track)));
         }
         let selection = if rigid && vehicle == sys.rigid_track_eigenvalues().len() {
