@@ -91,6 +91,10 @@ pub struct Train {
     /// The degrees of freedom of each connected part of the train (a vehicle, or vehicles
     /// joined by couplers), and the wheels of each: its vehicle block is its own.
     blocks: Vec<(Vec<usize>, Vec<usize>)>,
+    /// The distinct wheel separations X_j - X_k (equal bits, equal B), and for each pair
+    /// (j, k), row-major, its index among them: eight identical coaches have 151 for 1,024
+    /// pairs.
+    separations: (Vec<f64>, Vec<usize>),
 }
 
 /// A mode of the vehicle on a rigid track.
@@ -151,6 +155,25 @@ fn smallest_singular_vectors(
         .take(count)
         .map(|r| (0..n).map(|j| v_t[(r, j)].conj()).collect())
         .collect()
+}
+
+/// The distinct values of X_j - X_k (by their bits) and each pair's index among them
+/// ([`Train::separations`]).
+fn distinct_separations(x: &[f64]) -> (Vec<f64>, Vec<usize>) {
+    let mut seen = std::collections::HashMap::new();
+    let mut values = Vec::new();
+    let mut index = Vec::with_capacity(x.len() * x.len());
+    for a in x {
+        for b in x {
+            let eta = a - b;
+            let k = *seen.entry(eta.to_bits()).or_insert_with(|| {
+                values.push(eta);
+                values.len() - 1
+            });
+            index.push(k);
+        }
+    }
+    (values, index)
 }
 
 /// det a as a unit phase and the logarithm of its modulus, from its LU factors.
@@ -355,6 +378,7 @@ impl Train {
             k_matrix: DMatrix::zeros(0, 0),
             c_matrix: DMatrix::zeros(0, 0),
             blocks: Vec::new(),
+            separations: (Vec::new(), Vec::new()),
         };
         // Per vehicle: name -> the displacement of its point at train position X, as
         // (dof, coefficient) pairs.
@@ -444,6 +468,7 @@ impl Train {
         t.k_matrix = t.assemble(|e| e.stiffness);
         t.c_matrix = t.assemble(|e| e.damping);
         t.blocks = t.connected_parts();
+        t.separations = distinct_separations(&t.wheel_x);
         t
     }
 
@@ -534,11 +559,16 @@ impl Train {
         let s_ref = self.contact[0].0;
         let scale = W_REF * W_REF;
         let mut d = DMatrix::<C64>::zeros(m, m);
+        let (separations, index) = &self.separations;
+        let greens: Vec<C64> = separations
+            .iter()
+            .map(|&eta| factored.green_value(eta))
+            .collect();
         for j in 0..m {
             let (s_h, k_h) = self.contact[j];
             d[(j, j)] += s_ref / (s_h + k_h * w);
             for k in 0..m {
-                d[(j, k)] += factored.green_value(self.wheel_x[j] - self.wheel_x[k]) * s_ref;
+                d[(j, k)] += greens[index[j * m + k]] * s_ref;
             }
         }
         let (mut unit, mut log_modulus) = (C64::new(1.0, 0.0), 0.0);
@@ -805,35 +835,47 @@ impl Train {
         let ws: Vec<_> = zeros.iter().map(|z| z.0).collect();
         // M(conj w) = conj M(w): a zero below the real axis takes its conjugate's vector,
         // conjugated (eight coaches: half of 378 SVDs of 112 x 112, a third of the search).
-        let key = |w: num_complex::Complex64| (w.re.to_bits(), w.im.to_bits());
-        let mut upper = std::collections::HashMap::new();
+        // Members of a repeated zero can be equal to the last bit (two coaches 2 km apart):
+        // each conjugate's vector is taken once, in order.
+        type Key = (u64, u64);
+        let key = |w: num_complex::Complex64| -> Key { (w.re.to_bits(), w.im.to_bits()) };
         let runs = repeated(&ws);
-        for run in runs.iter().filter(|r| ws[r.start].im >= 0.0) {
-            let a = self.matrix_on(&sys.beam, ws[run.start])?;
-            for (w, shape) in ws[run.clone()]
-                .iter()
-                .zip(smallest_singular_vectors(a, run.len()))
-            {
-                upper.insert(key(*w), shape);
+        let mut by_key: std::collections::HashMap<Key, Vec<Vec<num_complex::Complex64>>> =
+            Default::default();
+        let mut of_run: Vec<Option<Vec<Vec<num_complex::Complex64>>>> = vec![None; runs.len()];
+        for (r, run) in runs.iter().enumerate() {
+            if ws[run.start].im < 0.0 {
+                continue;
             }
+            let a = self.matrix_on(&sys.beam, ws[run.start])?;
+            let shapes = smallest_singular_vectors(a, run.len());
+            for (w, shape) in ws[run.clone()].iter().zip(&shapes) {
+                by_key.entry(key(*w)).or_default().push(shape.clone());
+            }
+            of_run[r] = Some(shapes);
         }
-        for run in runs {
-            let conjugates: Option<Vec<Vec<num_complex::Complex64>>> = ws[run.clone()]
-                .iter()
-                .map(|w| {
-                    upper
-                        .get(&key(w.conj()))
-                        .map(|v| v.iter().map(|x| x.conj()).collect())
-                })
-                .collect();
-            let shapes = match conjugates {
-                Some(s) if ws[run.start].im < 0.0 => s,
-                _ if ws[run.start].im >= 0.0 => ws[run.clone()]
-                    .iter()
-                    .map(|w| upper[&key(*w)].clone())
-                    .collect(),
-                _ => {
-                    smallest_singular_vectors(self.matrix_on(&sys.beam, ws[run.start])?, run.len())
+        let mut taken: std::collections::HashMap<Key, usize> = Default::default();
+        for (r, run) in runs.into_iter().enumerate() {
+            let shapes = match of_run[r].take() {
+                Some(shapes) => shapes,
+                None => {
+                    let conjugates: Option<Vec<Vec<num_complex::Complex64>>> = ws[run.clone()]
+                        .iter()
+                        .map(|w| {
+                            let k = key(w.conj());
+                            let next = taken.entry(k).or_insert(0);
+                            let v = by_key.get(&k)?.get(*next)?;
+                            *next += 1;
+                            Some(v.iter().map(|x| x.conj()).collect())
+                        })
+                        .collect();
+                    match conjugates {
+                        Some(shapes) => shapes,
+                        None => smallest_singular_vectors(
+                            self.matrix_on(&sys.beam, ws[run.start])?,
+                            run.len(),
+                        ),
+                    }
                 }
             };
             for ((w, kind), shape) in zeros[run].iter().zip(shapes) {
@@ -994,6 +1036,27 @@ impl Train {
 mod tests {
     use super::*;
     use num_complex::Complex64 as C64;
+
+    /// Each pair's separation is its distinct value to the last bit, and the values are
+    /// distinct: four coaches 26 m apart, whose wheels' positions are sums of the vehicle's
+    /// position and the wheelset's.
+    #[test]
+    fn each_pair_finds_its_separation_among_the_distinct_ones() {
+        let x: Vec<f64> = (0..4)
+            .flat_map(|k| [10.78, 8.22, -8.22, -10.78].map(|w| -26.0 * k as f64 + w))
+            .collect();
+        let (values, index) = distinct_separations(&x);
+        for (j, a) in x.iter().enumerate() {
+            for (k, b) in x.iter().enumerate() {
+                assert_eq!(values[index[j * x.len() + k]].to_bits(), (a - b).to_bits());
+            }
+        }
+        let mut bits: Vec<u64> = values.iter().map(|v| v.to_bits()).collect();
+        bits.sort_unstable();
+        bits.dedup();
+        assert_eq!(bits.len(), values.len());
+        assert!(values.len() < x.len() * x.len() / 2, "{}", values.len());
+    }
 
     /// The Schur complement onto the contacts gives the dense determinant of the characteristic
     /// matrix, for one vehicle, four coaches (four parts) and coupled vehicles (one part), at

@@ -261,8 +261,10 @@ impl Train {
             k_matrix: sub(&self.k_matrix),
             c_matrix: sub(&self.c_matrix),
             blocks: Vec::new(),
+            separations: (Vec::new(), Vec::new()),
         };
         part.blocks = part.connected_parts();
+        part.separations = super::distinct_separations(&part.wheel_x);
         part
     }
 
