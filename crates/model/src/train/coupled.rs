@@ -17,16 +17,20 @@
 //! is singular, and which converges quadratically to a simple eigenvalue: each member is one,
 //! even where the determinant's zero is nearly multiple (a coach's carbody bounce, four times
 //! within 2.6e-5 of each other, cannot be separated on det S, whose rounding moves a four-fold
-//! zero by its fourth root). The first solve, from a generic combination of the cluster's
-//! vectors at the member's estimate, picks that member's vector out.
+//! zero by its fourth root). The first solve, from the member's eigenvector of the pencil at
+//! its estimate, picks that member's vector out.
+//!
+//! **The rail between the parts.** Its own modes (no part has them) lie within a few 1/s of the
+//! region's side along the cut: Newton from the minima of the deflated determinant's modulus
+//! along the region's boundary, then along lines parallel to that side while the count says
+//! any are missing ([`crate::counting::zeros_near_boundary`]).
 //!
 //! **Nothing rests on it.** A member that does not converge, leaves the cluster or repeats
 //! another is dropped; the argument principle then counts the region with every zero found
-//! deflated, and the subdivision ([`crate::counting`]) finds what is missing, the zeros of the
-//! rail between the parts (no part has them) among them. The vehicle modes are the members of
-//! the parts' vehicle modes' clusters (each part's by its own rule, for a coach the
-//! continuation from the rigid track); where not every one is resolved, the least damped are
-//! taken, as before.
+//! deflated, and the subdivision ([`crate::counting`]) finds what is missing. The vehicle
+//! modes are the members of the parts' vehicle modes' clusters (each part's by its own rule,
+//! for a coach the continuation from the rigid track); where not every one is resolved, the
+//! least damped are taken, as before.
 
 use nalgebra::{DMatrix, DVector};
 use num_complex::Complex64 as C64;
@@ -154,6 +158,23 @@ impl Train {
                 }
             }
         }
+        // A seed wrong in a way the checks above cannot see (one zero taken twice with
+        // independent-looking vectors) makes the count disagree, and a sample on a zero stops
+        // the count: then the search from nothing.
+        self.complete_from(sys, zeros, rigid)
+            .or_else(|_| find_zeros(sys))
+    }
+
+    /// The rest of [`Train::zeros_from_parts`] from the clusters' members: the rail's modes
+    /// between the parts, the vehicle modes' rule, the count.
+    fn complete_from(
+        &self,
+        sys: &TrainSystem,
+        mut zeros: Vec<(C64, ModeKind)>,
+        rigid: bool,
+    ) -> Result<Zeros, ModelError> {
+        let beam = sys.beam;
+        let region = SearchRegion::new(&beam.cut());
         let vehicle = zeros.iter().filter(|z| z.1 == ModeKind::Vehicle).count();
         // The rail's own modes between the parts, next to the cut: from the boundary's
         // minima, again with each round's deflated (a zero found uncovers its neighbour's).
@@ -190,9 +211,7 @@ impl Train {
                 },
             }
         };
-        // A seed wrong in a way the checks above cannot see (one zero taken twice with
-        // independent-looking vectors) makes the count disagree: the search from nothing.
-        complete(sys, zeros, selection).or_else(|_| find_zeros(sys))
+        complete(sys, zeros, selection)
     }
 
     /// Whether w, found again with the vector of a member already taken, is a zero of higher
