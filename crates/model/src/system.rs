@@ -93,18 +93,11 @@ pub trait Characteristic: Sized {
     /// leaves the range of doubles (sixteen coaches' vehicle blocks alone reach 1e-330 near
     /// the real axis), its phase and its ratios do not.
     fn det_scaled(&self, w: C64) -> Result<(C64, f64), ModelError> {
-        let d = self.det(w)?;
-        let r = d.norm();
-        Ok((d / r, r.ln()))
+        Ok(unit_and_log(self.det(w)?))
     }
-    /// The Newton ratio det / det' (forward difference with relative step 1e-8, far below the
-    /// 1e-6 relative spacing of the nearly coincident wheelset modes; its error slows Newton's
-    /// last digits only, not the point it converges to).
+    /// The Newton ratio det / det' ([`det_newton_ratio`]).
     fn newton_ratio(&self, w: C64) -> Result<C64, ModelError> {
-        let f0 = self.det(w)?;
-        let h = 1e-8 * w.norm().max(1.0);
-        let fp = self.det(w + h)?;
-        Ok(f0 * h / (fp - f0))
+        det_newton_ratio(self, w)
     }
     fn stiffened(&self, epsilon: f64) -> Self;
     fn rigid_track_eigenvalues(&self) -> Vec<C64>;
@@ -138,6 +131,22 @@ pub trait Characteristic: Sized {
     fn follows_clusters(&self) -> bool {
         false
     }
+}
+
+/// z as a unit phase factor and the logarithm of its modulus.
+pub(crate) fn unit_and_log(z: C64) -> (C64, f64) {
+    let r = z.norm();
+    (z / r, r.ln())
+}
+
+/// The Newton ratio det / det' from the determinant itself (forward difference with relative
+/// step 1e-8, far below the 1e-6 relative spacing of the nearly coincident wheelset modes; its
+/// error slows Newton's last digits only, not the point it converges to).
+pub(crate) fn det_newton_ratio<S: Characteristic>(sys: &S, w: C64) -> Result<C64, ModelError> {
+    let f0 = sys.det(w)?;
+    let h = 1e-8 * w.norm().max(1.0);
+    let fp = sys.det(w + h)?;
+    Ok(f0 * h / (fp - f0))
 }
 
 impl Characteristic for System {

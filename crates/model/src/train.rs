@@ -219,9 +219,7 @@ impl Characteristic for TrainSystem<'_> {
         let d = if self.train.schur_pays() {
             self.train.log_det_on(&self.beam, w)?
         } else {
-            let d = self.train.matrix_on(&self.beam, w)?.determinant();
-            let r = d.norm();
-            (d / r, r.ln())
+            crate::system::unit_and_log(self.train.matrix_on(&self.beam, w)?.determinant())
         };
         self.cache.borrow_mut().insert(key, d);
         Ok(d)
@@ -232,12 +230,10 @@ impl Characteristic for TrainSystem<'_> {
         &self,
         w: num_complex::Complex64,
     ) -> Result<num_complex::Complex64, ModelError> {
-        let h = 1e-8 * w.norm().max(1.0);
         if !self.train.schur_pays() {
-            let f0 = self.det(w)?;
-            let fp = self.det(w + h)?;
-            return Ok(f0 * h / (fp - f0));
+            return crate::system::det_newton_ratio(self, w);
         }
+        let h = 1e-8 * w.norm().max(1.0);
         let (u0, l0) = self.det_scaled(w)?;
         let (up, lp) = self.det_scaled(w + h)?;
         let q = up / u0 * (lp - l0).exp();

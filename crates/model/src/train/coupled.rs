@@ -42,7 +42,6 @@ use crate::counting::{
 };
 use crate::error::ModelError;
 use crate::spectrum::{complete, find_zeros, ModeKind, SearchRegion, VehicleSelection, Zeros};
-use crate::system::Characteristic;
 
 /// A zero of the train found from a cluster, with its null vector of S (unit length).
 struct Member {
@@ -197,7 +196,8 @@ impl Train {
             let near = zeros_near_line(sys, &region, &cut, &known, offset)?;
             zeros.extend(near.into_iter().map(|w| (w, ModeKind::Track)));
         }
-        let selection = if rigid && vehicle == sys.rigid_track_eigenvalues().len() {
+        // Every degree of freedom has two rigid-track eigenvalues (the first-order form).
+        let selection = if rigid && vehicle == 2 * self.dofs.len() {
             VehicleSelection::FromVehicles
         } else {
             for z in zeros.iter_mut() {
