@@ -171,8 +171,42 @@ pub(crate) fn remaining_in_region<S: Characteristic>(
     known: &[C64],
     max_segment: f64,
 ) -> Result<i64, ModelError> {
+    Ok(count_on_boundary(sys, region, cut, known, max_segment)?.remaining)
+}
+
+/// The count along the region's boundary ([`remaining_in_region`]) with the samples it took,
+/// from whose minima [`Boundary::zeros_at_minima`] starts Newton.
+pub(crate) struct Boundary {
+    pub remaining: i64,
+    samples: Vec<(C64, f64)>,
+}
+
+impl Boundary {
+    /// [`zeros_near_boundary`] from the count's own samples (the same deflated function along
+    /// the same path, so no determinant is evaluated twice).
+    pub(crate) fn zeros_at_minima<S: Characteristic>(
+        &self,
+        sys: &S,
+        region: &SearchRegion,
+        known: &[C64],
+    ) -> Vec<C64> {
+        zeros_at_minima(sys, region, known, &region.upper_boundary(), &self.samples)
+    }
+}
+
+/// [`remaining_in_region`] keeping its samples.
+pub(crate) fn count_on_boundary<S: Characteristic>(
+    sys: &S,
+    region: &SearchRegion,
+    cut: &Cut,
+    known: &[C64],
+    max_segment: f64,
+) -> Result<Boundary, ModelError> {
     let g = |w: C64| deflated(sys, known, w);
-    let half = Contour::new(&g, cut, max_segment).phase_change(&region.upper_boundary())?;
+    let mut contour = Contour::new(&g, cut, max_segment);
+    contour.samples = Some(Default::default());
+    let half = contour.phase_change(&region.upper_boundary())?;
+    let samples = contour.samples.take().unwrap_or_default().into_inner();
     let n = half / std::f64::consts::PI;
     let rounded = n.round();
     if (n - rounded).abs() > 1e-3 {
@@ -180,7 +214,10 @@ pub(crate) fn remaining_in_region<S: Characteristic>(
             reason: format!("non-integer winding number {n:.6} along the search-region boundary"),
         });
     }
-    Ok(rounded as i64)
+    Ok(Boundary {
+        remaining: rounded as i64,
+        samples,
+    })
 }
 
 /// Zeros near the region's boundary: Newton on the deflated determinant from each local
@@ -228,6 +265,18 @@ fn zeros_along<S: Characteristic>(
     contour.samples = Some(Default::default());
     contour.phase_change(path)?;
     let samples = contour.samples.take().unwrap_or_default().into_inner();
+    Ok(zeros_at_minima(sys, region, known, path, &samples))
+}
+
+/// Newton on the deflated determinant from each local minimum of |g| among `samples` on each
+/// edge of `path` (horizontal and vertical edges).
+fn zeros_at_minima<S: Characteristic>(
+    sys: &S,
+    region: &SearchRegion,
+    known: &[C64],
+    path: &[C64],
+    samples: &[(C64, f64)],
+) -> Vec<C64> {
     let mut found: Vec<C64> = Vec::new();
     for edge in path.windows(2) {
         let (a, b) = (edge[0], edge[1]);
@@ -263,7 +312,7 @@ fn zeros_along<S: Characteristic>(
             }
         }
     }
-    Ok(found)
+    found
 }
 
 /// The number of zeros of det M / prod (w - known) in the square of half-width `half` about

@@ -29,11 +29,11 @@
 use num_complex::Complex64 as C64;
 
 use super::beam::Cut;
-use super::counting::{find_missing, remaining_in_region, MAX_SEGMENT};
+use super::counting::{count_on_boundary, find_missing, MAX_SEGMENT};
 use super::error::ModelError;
 use super::params::Params;
 use super::system::{Characteristic, ModeShape, System};
-use super::tracking::{follow_clusters_from_rigid_track, follow_from_rigid_track};
+use super::tracking::{follow_clusters_from_rigid_track, follow_from_rigid_track, has_clusters};
 
 /// Right edge of the search region [1/s] (unstable modes up to this growth rate are found).
 pub const RE_MAX: f64 = 300.0;
@@ -247,13 +247,21 @@ pub(crate) struct Zeros {
 pub(crate) fn find_zeros<S: Characteristic>(sys: &S) -> Result<Zeros, ModelError> {
     let region = SearchRegion::new(&sys.beam().cut());
     // Newton on the determinant from each rigid-track eigenvalue (the wagon), else whole
-    // clusters by successive linear problems (identical bogies and coaches).
-    let followed = follow_from_rigid_track(sys, &region).or_else(|e| match e {
-        ModelError::TooFewVehicleModes { .. } if sys.follows_clusters() => {
-            follow_clusters_from_rigid_track(sys, &region).map_err(|_| e)
-        }
-        e => Err(e),
-    });
+    // clusters by successive linear problems (identical bogies and coaches); the clusters
+    // first where the rigid track has near-equal eigenvalues (Newton alone then fails: the
+    // coach's in 2.4 ms spent for nothing).
+    let clusters = sys.follows_clusters() && has_clusters(&sys.rigid_track_eigenvalues());
+    let followed = if clusters {
+        follow_clusters_from_rigid_track(sys, &region)
+            .or_else(|_| follow_from_rigid_track(sys, &region))
+    } else {
+        follow_from_rigid_track(sys, &region).or_else(|e| match e {
+            ModelError::TooFewVehicleModes { .. } if sys.follows_clusters() => {
+                follow_clusters_from_rigid_track(sys, &region).map_err(|_| e)
+            }
+            e => Err(e),
+        })
+    };
     let (vehicle, selection) = match followed {
         Ok(v) => (v, VehicleSelection::FromRigidTrack),
         Err(ModelError::TooFewVehicleModes { detail, .. }) => {
@@ -264,6 +272,10 @@ pub(crate) fn find_zeros<S: Characteristic>(sys: &S) -> Result<Zeros, ModelError
     let zeros: Vec<(C64, ModeKind)> = vehicle.iter().map(|w| (*w, ModeKind::Vehicle)).collect();
     complete(sys, zeros, selection)
 }
+
+/// Rounds of the count and the search in [`complete`] (each of the boundary's minima or of the
+/// subdivision, or a finer count).
+const ROUNDS: usize = 16;
 
 /// The rest of [`find_zeros`] from zeros already known (with their kinds): every other zero
 /// the argument principle says the region holds, until the count and the zeros found agree;
@@ -284,12 +296,24 @@ pub(crate) fn complete<S: Characteristic>(
     } else {
         MAX_SEGMENT
     };
-    for _round in 0..8 {
+    for _round in 0..ROUNDS {
         let known: Vec<C64> = zeros.iter().map(|z| z.0).collect();
-        let remaining = remaining_in_region(sys, &region, &cut, &known, max_segment)?;
+        let boundary = count_on_boundary(sys, &region, &cut, &known, max_segment)?;
+        let remaining = boundary.remaining;
         count = known.len() as i64 + remaining;
         if remaining == 0 {
             break;
+        }
+        // Zeros missing: first Newton from the minima of |g| among the count's own samples
+        // (a single vehicle's rail modes lie next to the region's side along the cut, where
+        // the subdivision is slowest: the coach's four in 1.7 ms against 7.6 ms), then the
+        // count again; the subdivision only where those find none.
+        if remaining > 0 {
+            let near = boundary.zeros_at_minima(sys, &region, &known);
+            if !near.is_empty() {
+                zeros.extend(near.into_iter().map(|w| (w, ModeKind::Track)));
+                continue;
+            }
         }
         if remaining < 0 {
             if max_segment > MAX_SEGMENT / 64.0 {

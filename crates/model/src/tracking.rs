@@ -350,6 +350,19 @@ pub(crate) fn follow_from_rigid_track<S: Characteristic>(
 /// Zeros closer than this (relative) are followed as one cluster.
 const CLUSTER_DISTANCE: f64 = 1e-3;
 
+/// Whether any two rigid-track eigenvalues of the upper half plane (Im >= 0) are closer than
+/// [`CLUSTER_DISTANCE`]: identical bogies or coaches, where Newton on the determinant cannot
+/// start and [`follow_clusters_from_rigid_track`] is tried first.
+pub(crate) fn has_clusters(rigid: &[C64]) -> bool {
+    let scale = rigid.iter().map(|w| w.norm()).fold(0.0, f64::max);
+    let upper: Vec<C64> = rigid
+        .iter()
+        .filter(|w| w.im >= -1e-12 * scale)
+        .copied()
+        .collect();
+    groups(&upper, CLUSTER_DISTANCE).iter().any(|g| g.len() > 1)
+}
+
 /// Steps (accepted or not) after which the clusters' continuation is given up.
 const MAX_CLUSTER_STEPS: usize = 200;
 
@@ -383,6 +396,9 @@ fn groups(w: &[C64], distance: f64) -> Vec<Vec<usize>> {
 /// below 1e-12 and no longer shrinking). None if the linearisation fails or does not settle.
 fn cluster_step<S: Characteristic>(sys: &S, members: &[C64], tol: f64) -> Option<Vec<C64>> {
     let k = members.len();
+    if k == 1 {
+        return single_step(sys, members[0], tol).map(|w| vec![w]);
+    }
     let mut c: C64 = members.iter().sum::<C64>() / k as f64;
     let real = members.iter().all(|w| w.im == 0.0);
     let mut last = f64::INFINITY;
@@ -418,6 +434,31 @@ fn cluster_step<S: Characteristic>(sys: &S, members: &[C64], tol: f64) -> Option
         if settled {
             return Some(out);
         }
+    }
+    None
+}
+
+/// A cluster of one: Newton on the determinant from the prediction `w` until a step is below
+/// relative `tol` (or at the rounding, as [`cluster_step`]). Two determinants a step against
+/// the linear problem's two matrices, a solve and an eigendecomposition: the coach's
+/// continuation in a third of the time (its wheelsets' and bogies' clusters keep theirs).
+fn single_step<S: Characteristic>(sys: &S, w: C64, tol: f64) -> Option<C64> {
+    let mut z = w;
+    let mut last = f64::INFINITY;
+    for _ in 0..12 {
+        let mut s = newton_ratio(sys, z).ok()?;
+        if !(s.re.is_finite() && s.im.is_finite()) {
+            return None;
+        }
+        if w.im == 0.0 {
+            s.im = 0.0;
+        }
+        z -= s;
+        let moved = s.norm() / z.norm().max(1.0);
+        if moved <= tol || (moved <= 1e-12 && moved > 0.25 * last) {
+            return Some(z);
+        }
+        last = moved;
     }
     None
 }
