@@ -38,15 +38,27 @@ impl Scaled {
     }
 }
 
-/// det M(w) / prod (w - w_j) over known zeros.
+/// det M(w) / prod (w - w_j) over known zeros. The product is carried as a complex number,
+/// split into phase and logarithm only when it leaves [1e-150, 1e150] (eight coaches deflate
+/// 378 zeros: one logarithm per factor had been a sixth of their search).
 fn deflated<S: Characteristic>(sys: &S, known: &[C64], w: C64) -> Result<Scaled, ModelError> {
     let (unit, log_modulus) = sys.det_scaled(w)?;
     let mut d = Scaled { unit, log_modulus };
-    for r in known {
-        let q = Scaled::of(w - r);
+    let mut product = C64::new(1.0, 0.0);
+    let mut fold = |product: &mut C64| {
+        let q = Scaled::of(*product);
         d.unit *= q.unit.conj();
         d.log_modulus -= q.log_modulus;
+        *product = C64::new(1.0, 0.0);
+    };
+    for r in known {
+        product *= w - r;
+        let size = product.re.abs() + product.im.abs();
+        if !(1e-150..=1e150).contains(&size) {
+            fold(&mut product);
+        }
     }
+    fold(&mut product);
     Ok(d)
 }
 

@@ -157,6 +157,53 @@ fn smallest_singular_vectors(
         .collect()
 }
 
+/// The right singular vectors of the `count` smallest singular values of the characteristic
+/// matrix `a` (its null space at a zero of that multiplicity; for a run of [`repeated`] zeros,
+/// taken at its first member, the basis with the least residuals) by subspace iteration with
+/// (a^H a)^-1 from fixed vectors: one LU factorisation and its solves with a and a^H (eight
+/// coaches' 112 x 112 at a fraction of an SVD's cost). Each step gains the squared ratio of
+/// the count-th to the next singular value (at most 1e-6 for a run: its spread below 1e-8
+/// against the next zero's distance), so two leave the subspace exact to rounding, and the SVD
+/// of the n x count product a X rotates it to the singular vectors themselves. The SVD of all
+/// of `a` where a pivot vanishes exactly.
+fn null_vectors(
+    a: DMatrix<num_complex::Complex64>,
+    count: usize,
+) -> Vec<Vec<num_complex::Complex64>> {
+    use num_complex::Complex64 as C64;
+    let n = a.nrows();
+    // Unit entries, their phases along the golden angle: no singular vector is orthogonal to
+    // them but by accident of measure zero.
+    const GOLDEN: f64 = 2.399_963_229_728_653;
+    let mut x = DMatrix::from_fn(n, count, |j, c| {
+        C64::from_polar(1.0, GOLDEN * ((j + 1) * (c + 1)) as f64)
+    });
+    let lu = a.clone().lu();
+    let (l, u) = (lu.l(), lu.u());
+    let finite = |y: &DMatrix<C64>| y.iter().all(|z| z.re.is_finite() && z.im.is_finite());
+    for _ in 0..2 {
+        // a = P^-1 L U: a^H z = x is U^H L^H (P z) = x, then a y = z.
+        let Some(mut z) = u
+            .ad_solve_upper_triangular(&x)
+            .and_then(|t| l.ad_solve_lower_triangular(&t))
+        else {
+            return smallest_singular_vectors(a, count);
+        };
+        lu.p().inv_permute_rows(&mut z);
+        match lu.solve(&z) {
+            Some(y) if finite(&y) => x = y.qr().q(),
+            _ => return smallest_singular_vectors(a, count),
+        }
+    }
+    smallest_singular_vectors(&a * &x, count)
+        .into_iter()
+        .map(|r| {
+            let v = &x * nalgebra::DVector::from_vec(r);
+            v.iter().copied().collect()
+        })
+        .collect()
+}
+
 /// The distinct values of X_j - X_k (by their bits) and each pair's index among them
 /// ([`Train::separations`]).
 fn distinct_separations(x: &[f64]) -> (Vec<f64>, Vec<usize>) {
@@ -178,13 +225,26 @@ fn distinct_separations(x: &[f64]) -> (Vec<f64>, Vec<usize>) {
 
 /// det a as a unit phase and the logarithm of its modulus, from its LU factors.
 fn log_det(a: DMatrix<num_complex::Complex64>) -> (num_complex::Complex64, f64) {
+    use num_complex::Complex64 as C64;
     let lu = a.lu();
-    let mut unit: num_complex::Complex64 = lu.p().determinant();
+    let mut unit: C64 = lu.p().determinant();
     let mut log_modulus = 0.0;
+    // The pivots' product, split into phase and logarithm only when it leaves [1e-150, 1e150].
+    let mut product = C64::new(1.0, 0.0);
+    let mut fold = |product: &mut C64| {
+        let r = product.norm();
+        unit *= *product / r;
+        log_modulus += r.ln();
+        *product = C64::new(1.0, 0.0);
+    };
     for x in lu.u().diagonal().iter() {
-        unit *= x / x.norm();
-        log_modulus += x.norm().ln();
+        product *= x;
+        let size = product.re.abs() + product.im.abs();
+        if !(1e-150..=1e150).contains(&size) {
+            fold(&mut product);
+        }
     }
+    fold(&mut product);
     (unit, log_modulus)
 }
 
@@ -580,12 +640,15 @@ impl Train {
             });
             let lu = p.lu();
             let block_det = lu.determinant();
-            let largest = lu.u().iter().map(|x| x.norm()).fold(0.0, f64::max);
-            let smallest = (0..nb)
-                .map(|a| lu.u()[(a, a)].norm())
+            let u = lu.u();
+            let largest = u.iter().map(|x| x.norm_sqr()).fold(0.0, f64::max);
+            let smallest = u
+                .diagonal()
+                .iter()
+                .map(|x| x.norm_sqr())
                 .fold(f64::MAX, f64::min);
-            // (NaN pivots fail the test too.)
-            let regular = smallest > 1e-10 * largest;
+            // (Squares: 1e-10 of the largest; NaN pivots fail the test too.)
+            let regular = smallest > 1e-20 * largest;
             if !regular {
                 return Ok(None);
             }
@@ -830,7 +893,7 @@ impl Train {
         let mut modes = Vec::with_capacity(zeros.len());
         let ws: Vec<_> = zeros.iter().map(|z| z.0).collect();
         // M(conj w) = conj M(w): a zero below the real axis takes its conjugate's vector,
-        // conjugated (eight coaches: half of 378 SVDs of 112 x 112, a third of the search).
+        // conjugated (eight coaches: half of 378 null spaces of 112 x 112).
         // Members of a repeated zero can be equal to the last bit (two coaches 2 km apart):
         // each conjugate's vector is taken once, in order.
         type Key = (u64, u64);
@@ -844,7 +907,7 @@ impl Train {
                 continue;
             }
             let a = self.matrix_on(&sys.beam, ws[run.start])?;
-            let shapes = smallest_singular_vectors(a, run.len());
+            let shapes = null_vectors(a, run.len());
             for (w, shape) in ws[run.clone()].iter().zip(&shapes) {
                 by_key.entry(key(*w)).or_default().push(shape.clone());
             }
@@ -867,10 +930,7 @@ impl Train {
                         .collect();
                     match conjugates {
                         Some(shapes) => shapes,
-                        None => smallest_singular_vectors(
-                            self.matrix_on(&sys.beam, ws[run.start])?,
-                            run.len(),
-                        ),
+                        None => null_vectors(self.matrix_on(&sys.beam, ws[run.start])?, run.len()),
                     }
                 }
             };

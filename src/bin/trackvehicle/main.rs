@@ -168,8 +168,8 @@ struct ParamsArg {
     #[arg(long = "params", value_name = "FILE")]
     file: Option<String>,
     /// A vehicle configuration (configs/*.json, docs/vehicles.md): the vehicle and contact,
-    /// the track, v and g from --params or the defaults (simulate and frf: the paper's wagon's
-    /// shape only so far).
+    /// the track, v and g from --params or the defaults (frf --model: one vehicle only; a
+    /// train of several has its exact transfers).
     #[arg(long = "config", value_name = "CONFIG")]
     config: Option<String>,
 }
