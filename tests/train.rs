@@ -584,3 +584,43 @@ fn a_mechanism_is_refused_with_the_motion_it_allows() {
         Train::new(&config(name)).check_held().expect(name);
     }
 }
+
+/// Sixteen coaches (64 wheels, 160 degrees of freedom; configs/train4.json's first coach every
+/// 26 m): 832 zeros. Before, the search returned 828 and the count agreed: the boundary's
+/// adaptive sampling stepped over two pairs' phase turns (a finer sampling counted 4 more), and
+/// the four zeros below, 4 to 7 1/s inside the region's side along the cut, were missing. Each
+/// is checked independently of the search: the characteristic matrix there is singular to
+/// rounding (its smallest singular value 1e-16 of the largest) and 1e-6 away it is not.
+#[test]
+fn sixteen_coaches_have_every_zero_of_their_region() {
+    use num_complex::Complex64 as C64;
+    let p = Params::default();
+    let mut c = config("train4");
+    let coach = c.vehicles[0].clone();
+    c.vehicles = (0..16)
+        .map(|k| {
+            let mut v = coach.clone();
+            v.name = format!("coach{}", k + 1);
+            v.position = -26.0 * k as f64;
+            v
+        })
+        .collect();
+    let train = Train::new(&c);
+    let s = train.spectrum(&p).expect("solved");
+    assert_eq!(s.count, s.modes.len());
+    assert_eq!(s.modes.len(), 832);
+    for w in [
+        C64::new(-244.150_588_412_892, 1_186.515_222_062_33),
+        C64::new(-244.299_252_106_805, 1_181.428_478_908_95),
+    ] {
+        for w in [w, w.conj()] {
+            assert!(train.singularity(&p, w).expect("formed") < 1e-14, "{w}");
+            let off = w * C64::new(1.0 + 1e-6, 1e-6);
+            assert!(train.singularity(&p, off).expect("formed") > 1e-9, "{w}");
+            assert!(
+                s.modes.iter().any(|m| (m.w - w).norm() <= 1e-9 * w.norm()),
+                "{w} missing"
+            );
+        }
+    }
+}

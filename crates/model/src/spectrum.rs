@@ -29,7 +29,7 @@
 use num_complex::Complex64 as C64;
 
 use super::beam::Cut;
-use super::counting::{count_on_boundary, find_missing, MAX_SEGMENT};
+use super::counting::{count_on_boundary, find_missing, zeros_near_line, MAX_SEGMENT};
 use super::error::ModelError;
 use super::params::Params;
 use super::system::{Characteristic, ModeShape, System};
@@ -273,6 +273,10 @@ pub(crate) fn find_zeros<S: Characteristic>(sys: &S) -> Result<Zeros, ModelError
     complete(sys, zeros, selection)
 }
 
+/// Distances from the region's side along the cut of the lines [`complete`] searches last
+/// [1/s].
+const LINE_OFFSETS: [f64; 10] = [0.35, 0.7, 1.0, 1.5, 2.0, 3.0, 4.0, 6.0, 8.0, 12.0];
+
 /// Rounds of the count and the search in [`complete`] (each of the boundary's minima or of the
 /// subdivision, or a finer count).
 const ROUNDS: usize = 16;
@@ -302,7 +306,18 @@ pub(crate) fn complete<S: Characteristic>(
         let remaining = boundary.remaining;
         count = known.len() as i64 + remaining;
         if remaining == 0 {
-            break;
+            // Confirmed by a second count, its segments half as long (its samples include the
+            // first's): the adaptive sampling can step over a phase turn, and then the count
+            // agrees with a search that missed zeros (sixteen coaches: 828 counted and found,
+            // 832 at every finer sampling, each a zero to rounding: the smallest singular
+            // value 1e-16 of the largest). Where they differ the finer one is followed.
+            if max_segment / 2.0 < MAX_SEGMENT / 64.0
+                || count_on_boundary(sys, &region, &cut, &known, max_segment / 2.0)?.remaining == 0
+            {
+                break;
+            }
+            max_segment /= 2.0;
+            continue;
         }
         // Zeros missing: first Newton from the minima of |g| among the count's own samples
         // (a single vehicle's rail modes lie next to the region's side along the cut, where
@@ -325,7 +340,19 @@ pub(crate) fn complete<S: Characteristic>(
                 found: known.len(),
             });
         }
-        let found = find_missing(sys, &region, &cut, &known, remaining)?;
+        let mut found = find_missing(sys, &region, &cut, &known, remaining)?;
+        // Where the subdivision finds none (its cells along the cut side are held small by the
+        // branch points' rule, and its budget ends), Newton from the minima along lines
+        // parallel to that side, where the rail's modes between a train's parts crowd
+        // (sixteen coaches: the last pair, 6.5 1/s inside, from the line 1.5 1/s in).
+        if found.is_empty() {
+            for offset in LINE_OFFSETS {
+                found = zeros_near_line(sys, &region, &cut, &known, offset)?;
+                if !found.is_empty() {
+                    break;
+                }
+            }
+        }
         // Zeros the count says are there but the search cannot find: the count may have missed
         // turns of the phase as it can the other way (two coaches on a soft, heavy track: 8
         // counted at the coarsest sampling, 0 at every finer one), so it is repeated four times
