@@ -515,7 +515,8 @@ impl TrainForced {
         fit_receptances(&beam, &etas, &sample, first, set, |fit| {
             let realization = train.realization(&fit.fit, &func, &channels, &inputs);
             let model = ForcedModel::new(&realization, accept_growing).map_err(Refusal::Retry)?;
-            let ratio = worst_ratio(&model, &grid, &exact, &units, &output_units);
+            let ratio =
+                worst_ratio_beyond(&model, &grid, &exact, &units, &output_units, ACCEPTED_RATIO);
             if ratio.is_nan() || ratio > ACCEPTED_RATIO {
                 return Err(Refusal::Retry(ModelError::FitFailed {
                     what: "the check of its transfer functions against the exact model",
@@ -551,6 +552,21 @@ pub fn worst_ratio<I: PartialEq, O: PartialEq>(
     input_units: &[I],
     output_units: &[O],
 ) -> f64 {
+    worst_ratio_beyond(model, grid, exact, input_units, output_units, f64::INFINITY)
+}
+
+/// [`worst_ratio`], given up (returning a value above `limit`) at the first frequency of
+/// `grid` where it exceeds `limit`: a candidate that fails the check is refused without the
+/// model's transfers at the frequencies after it (each a product of the outputs' and the
+/// inputs' modal rows: 70 x 276 x 16 for the coach), a passing one is checked everywhere.
+fn worst_ratio_beyond<I: PartialEq, O: PartialEq>(
+    model: &ForcedModel,
+    grid: &[C64],
+    exact: &[DMatrix<C64>],
+    input_units: &[I],
+    output_units: &[O],
+    limit: f64,
+) -> f64 {
     let Some(first) = exact.first() else {
         return 0.0;
     };
@@ -558,30 +574,35 @@ pub fn worst_ratio<I: PartialEq, O: PartialEq>(
     let top = DMatrix::from_fn(rows, cols, |o, i| {
         exact.iter().map(|h| h[(o, i)].norm()).fold(0.0, f64::max)
     });
-    let fitted: Vec<DMatrix<C64>> = grid.iter().map(|s| model.transfer_matrix(*s)).collect();
+    let floor = DMatrix::from_fn(rows, cols, |o, i| {
+        let in_row = (0..cols)
+            .filter(|&k| input_units[k] == input_units[i])
+            .map(|k| top[(o, k)])
+            .fold(0.0, f64::max);
+        let in_column = (0..rows)
+            .filter(|&k| output_units[k] == output_units[o])
+            .map(|k| top[(k, i)])
+            .fold(0.0, f64::max);
+        (1e-3 * top[(o, i)]).max(1e-7 * in_row.max(in_column))
+    });
     let mut worst = 0.0_f64;
-    for o in 0..rows {
-        for i in 0..cols {
-            let in_row = (0..cols)
-                .filter(|&k| input_units[k] == input_units[i])
-                .map(|k| top[(o, k)])
-                .fold(0.0, f64::max);
-            let in_column = (0..rows)
-                .filter(|&k| output_units[k] == output_units[o])
-                .map(|k| top[(k, i)])
-                .fold(0.0, f64::max);
-            let floor = (1e-3 * top[(o, i)]).max(1e-7 * in_row.max(in_column));
-            if floor == 0.0 {
-                continue;
-            }
-            for (f, h) in fitted.iter().zip(exact) {
+    for (s, h) in grid.iter().zip(exact) {
+        let f = model.transfer_matrix(*s);
+        for o in 0..rows {
+            for i in 0..cols {
+                if floor[(o, i)] == 0.0 {
+                    continue;
+                }
                 let e = (f[(o, i)] - h[(o, i)]).norm();
-                let r = e / (1e-2 * h[(o, i)].norm()).max(floor);
+                let r = e / (1e-2 * h[(o, i)].norm()).max(floor[(o, i)]);
                 if r.is_nan() {
                     return f64::NAN;
                 }
                 worst = worst.max(r);
             }
+        }
+        if worst > limit {
+            return worst;
         }
     }
     worst
