@@ -124,6 +124,12 @@ pub trait Characteristic: Sized {
     fn linear_offsets(&self, _c: C64) -> Option<Vec<C64>> {
         None
     }
+    /// [`Characteristic::linear_offsets`] for the clusters' continuation, where each step needs
+    /// only its tolerance (a system may take a cheaper linearisation there); the same by
+    /// default.
+    fn continuation_offsets(&self, c: C64) -> Option<Vec<C64>> {
+        self.linear_offsets(c)
+    }
     /// Whether the vehicle modes are followed from the rigid track cluster by cluster by
     /// [`Characteristic::linear_offsets`] where Newton on the determinant cannot start
     /// (tracking.rs, `follow_clusters_from_rigid_track`): where its matrices are small enough

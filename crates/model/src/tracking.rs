@@ -390,7 +390,7 @@ fn groups(w: &[C64], distance: f64) -> Vec<Vec<usize>> {
 }
 
 /// The zeros of one cluster near the predicted `members` by successive linear problems
-/// ([`Characteristic::linear_offsets`]): about the members' centroid, each member takes the
+/// ([`Characteristic::continuation_offsets`]): about the members' centroid, each member takes the
 /// zero of the linearisation nearest its prediction (each zero once, the closest pairs first),
 /// and the centroid moves to theirs until it settles (within relative `tol`, or at the rounding:
 /// below 1e-12 and no longer shrinking). None if the linearisation fails or does not settle.
@@ -403,7 +403,7 @@ fn cluster_step<S: Characteristic>(sys: &S, members: &[C64], tol: f64) -> Option
     let real = members.iter().all(|w| w.im == 0.0);
     let mut last = f64::INFINITY;
     for _ in 0..12 {
-        let nu = sys.linear_offsets(c)?;
+        let nu = sys.continuation_offsets(c)?;
         if nu.len() < k {
             return None;
         }

@@ -248,6 +248,25 @@ fn log_det(a: DMatrix<num_complex::Complex64>) -> (num_complex::Complex64, f64) 
     (unit, log_modulus)
 }
 
+/// The zeros of the linearisation T(c) + d T'(c) about c as offsets nu = -d, nearest zero
+/// first: the eigenvalues of T'(c)^-1 T(c), T' by the difference (t_h - t) / h.
+fn offsets_of(
+    t: DMatrix<num_complex::Complex64>,
+    t_h: DMatrix<num_complex::Complex64>,
+    h: f64,
+) -> Option<Vec<num_complex::Complex64>> {
+    use num_complex::Complex64 as C64;
+    let dt = (t_h - &t) / C64::new(h, 0.0);
+    let m = dt.lu().solve(&t)?;
+    let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 0)?;
+    let mut l: Vec<C64> = schur.eigenvalues()?.iter().copied().collect();
+    if l.iter().any(|x| !(x.re.is_finite() && x.im.is_finite())) {
+        return None;
+    }
+    l.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
+    Some(l)
+}
+
 /// The frequency scale of the characteristic matrix's vehicle rows [1/s].
 const W_REF: f64 = 1000.0;
 
@@ -325,19 +344,30 @@ impl Characteristic for TrainSystem<'_> {
         !self.train.schur_pays()
     }
     fn linear_offsets(&self, c: num_complex::Complex64) -> Option<Vec<num_complex::Complex64>> {
-        use num_complex::Complex64 as C64;
-        let t = self.train.matrix_on(&self.beam, c).ok()?;
         let h = 1e-7 * c.norm().max(1.0);
+        let t = self.train.matrix_on(&self.beam, c).ok()?;
         let t_h = self.train.matrix_on(&self.beam, c + h).ok()?;
-        let dt = (t_h - &t) / C64::new(h, 0.0);
-        let m = dt.lu().solve(&t)?;
-        let schur = nalgebra::linalg::Schur::try_new(m, f64::EPSILON, 0)?;
-        let mut l: Vec<C64> = schur.eigenvalues()?.iter().copied().collect();
-        if l.iter().any(|x| !(x.re.is_finite() && x.im.is_finite())) {
-            return None;
+        offsets_of(t, t_h, h)
+    }
+    /// On the Schur complement S onto the contacts where the vehicle block is regular at c and
+    /// c + h (its zeros are the matrix's there, and S'(c)^-1 S(c) is the coach's 4 x 4 against
+    /// 14 x 14: the clusters' continuation in half the time), else on the whole matrix. Not for
+    /// the final polish: a coach released next to a second one 2 km away then moves as the
+    /// single coach to 1.6e-9 instead of 5e-13 (the near-double bogie modes, 1.75e-10 apart).
+    fn continuation_offsets(
+        &self,
+        c: num_complex::Complex64,
+    ) -> Option<Vec<num_complex::Complex64>> {
+        let h = 1e-7 * c.norm().max(1.0);
+        let on_contacts = || -> Option<_> {
+            let (_, s) = self.train.schur_on(&self.beam, c).ok()??;
+            let (_, s_h) = self.train.schur_on(&self.beam, c + h).ok()??;
+            Some((s, s_h))
+        };
+        match on_contacts() {
+            Some((s, s_h)) => offsets_of(s, s_h, h),
+            None => self.linear_offsets(c),
         }
-        l.sort_by(|a, b| a.norm().total_cmp(&b.norm()));
-        Some(l)
     }
     fn polish_cluster(
         &self,
