@@ -841,6 +841,12 @@ impl Train {
         let (mass, c, k) = (&self.inertia, &self.c_matrix, &self.k_matrix);
         let s_ref = self.contact[0].0;
         let mut a = DMatrix::<C64>::zeros(n + m, n + m);
+        // Each distinct separation's Green's function once (equal bits, equal values).
+        let (separations, index) = &self.separations;
+        let greens: Vec<C64> = separations
+            .iter()
+            .map(|&eta| beam.green_value(eta))
+            .collect();
         // The vehicle's rows divided by the inertia and by a constant W_REF^2 (entries of order
         // one over the search region: the determinant of a train's 50 or more rows stays far
         // from overflow; a constant changes neither its zeros nor its phase).
@@ -857,7 +863,7 @@ impl Train {
             a[(n + j, n + j)] += s_ref / (s_h + k_h * w);
             a[(n + j, dof)] -= 1.0;
             for kk in 0..m {
-                a[(n + j, n + kk)] += beam.green_value(self.wheel_x[j] - self.wheel_x[kk]) * s_ref;
+                a[(n + j, n + kk)] += greens[index[j * m + kk]] * s_ref;
             }
         }
         Ok(a)
