@@ -443,32 +443,27 @@ fn cluster_step<S: Characteristic>(sys: &S, members: &[C64], tol: f64) -> Option
 /// the linear problem's two matrices, a solve and an eigendecomposition: the coach's
 /// continuation in a third of the time (its wheelsets' and bogies' clusters keep theirs).
 fn single_step<S: Characteristic>(sys: &S, w: C64, tol: f64) -> Option<C64> {
-    let mut z = w;
-    let mut last = f64::INFINITY;
-    for _ in 0..12 {
-        let mut s = newton_ratio(sys, z).ok()?;
-        if !(s.re.is_finite() && s.im.is_finite()) {
-            return None;
-        }
-        if w.im == 0.0 {
-            s.im = 0.0;
-        }
-        z -= s;
-        let moved = s.norm() / z.norm().max(1.0);
-        if moved <= tol || (moved <= 1e-12 && moved > 0.25 * last) {
-            return Some(z);
-        }
-        last = moved;
-    }
-    None
+    newton_steps(w, tol, 1e-12, 12, |z| newton_ratio(sys, z).ok())
 }
 
 /// Refines one zero by Newton steps `step(z)` until a step is below 1e-15 relative or at the
 /// rounding (below `floor` and no longer shrinking by a factor of four).
 fn polish_with(w: C64, floor: f64, step: impl Fn(C64) -> Option<C64>) -> Option<C64> {
+    newton_steps(w, 1e-15, floor, 30, step)
+}
+
+/// At most `steps` Newton steps `step(z)` from `w` (real where `w` is) until a step is below
+/// relative `tol`, or below `floor` and no longer shrinking by a factor of four (the rounding).
+fn newton_steps(
+    w: C64,
+    tol: f64,
+    floor: f64,
+    steps: usize,
+    step: impl Fn(C64) -> Option<C64>,
+) -> Option<C64> {
     let mut z = w;
     let mut last = f64::INFINITY;
-    for _ in 0..30 {
+    for _ in 0..steps {
         let mut s = step(z)?;
         if !(s.re.is_finite() && s.im.is_finite()) {
             return None;
@@ -478,7 +473,7 @@ fn polish_with(w: C64, floor: f64, step: impl Fn(C64) -> Option<C64>) -> Option<
         }
         z -= s;
         let size = s.norm() / z.norm().max(1.0);
-        if size <= 1e-15 || (size <= floor && size > 0.25 * last) {
+        if size <= tol || (size <= floor && size > 0.25 * last) {
             return Some(z);
         }
         last = size;
