@@ -918,6 +918,7 @@ impl Train {
                     self.rigid_track_eigenvalues().len()
                 ),
             },
+            e @ ModelError::TrainSpectrum { .. } => e,
             e => ModelError::TrainSpectrum {
                 reason: e.to_string(),
             },

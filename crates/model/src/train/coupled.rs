@@ -72,6 +72,10 @@ struct Seed {
 /// equal to rounding, and a part's own near-double zeros (identical bogies, 3e-8 apart in a
 /// coach) split together.
 const SAME_ZERO: f64 = 1e-4;
+/// The most parts (vehicles, or vehicles joined by couplers) a train may have for its search
+/// from nothing to be tried where the search from its vehicles fails.
+const FROM_NOTHING_PARTS: usize = 4;
+
 /// Rounds of [`zeros_near_boundary`] (four coaches: 34, 16, 6, then none).
 const BOUNDARY_ROUNDS: usize = 6;
 /// Distances from the region's side along the cut of the lines [`zeros_near_line`] searches
@@ -159,9 +163,21 @@ impl Train {
         }
         // A seed wrong in a way the checks above cannot see (one zero taken twice with
         // independent-looking vectors) makes the count disagree, and a sample on a zero stops
-        // the count: then the search from nothing.
-        self.complete_from(sys, zeros, rigid)
-            .or_else(|_| find_zeros(sys))
+        // the count: then the search from nothing, where it takes seconds (four coaches:
+        // 2.0-2.4 s); a longer train is refused with the reason (sixteen coaches' search from
+        // nothing ran past ten minutes).
+        self.complete_from(sys, zeros, rigid).or_else(|e| {
+            if self.blocks.len() <= FROM_NOTHING_PARTS {
+                find_zeros(sys)
+            } else {
+                Err(ModelError::TrainSpectrum {
+                    reason: format!(
+                        "the search from its {} vehicles failed ({e}), and the search from                          nothing is not tried beyond {FROM_NOTHING_PARTS} (it takes minutes)",
+                        self.blocks.len()
+                    ),
+                })
+            }
+        })
     }
 
     /// The rest of [`Train::zeros_from_parts`] from the clusters' members: the rail's modes
