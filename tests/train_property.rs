@@ -155,8 +155,9 @@ proptest! {
 }
 
 /// Two coaches (the first two of configs/train4.json, `gap` metres further apart), every
-/// number of each scaled by its own factor, up to `v_max` of v_cr: two different parts, solved from their own spectra (train/coupled.rs); with `track`, the track
-/// scaled as well (the ranges of the single vehicles' sets).
+/// number of each scaled by its own factor, up to `v_max` of v_cr: two different parts,
+/// solved from their own spectra (train/coupled.rs); with `track`, the track scaled as well
+/// (the ranges of the single vehicles' sets).
 fn pairs(track: bool, v_max: f64) -> impl Strategy<Value = (TrainConfig, Params)> {
     let c = config("train4");
     let mut two = c.clone();

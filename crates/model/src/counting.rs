@@ -7,7 +7,7 @@ use num_complex::Complex64 as C64;
 use super::beam::Cut;
 use super::error::ModelError;
 use super::spectrum::SearchRegion;
-use super::system::Characteristic;
+use super::system::{Characteristic, LogProduct};
 use super::tracking::newton_ratio;
 
 /// A complex number as a unit phase factor and the logarithm of its modulus: the deflated
@@ -21,14 +21,6 @@ struct Scaled {
 }
 
 impl Scaled {
-    fn of(z: C64) -> Scaled {
-        let r = z.norm();
-        Scaled {
-            unit: z / r,
-            log_modulus: r.ln(),
-        }
-    }
-
     /// arg(self / other) and ln|self / other| (NaN if either is zero or not finite).
     fn change_from(self, other: Scaled) -> (f64, f64) {
         (
@@ -38,28 +30,18 @@ impl Scaled {
     }
 }
 
-/// det M(w) / prod (w - w_j) over known zeros. The product is carried as a complex number,
-/// split into phase and logarithm only when it leaves [1e-150, 1e150] (eight coaches deflate
-/// 378 zeros: one logarithm per factor had been a sixth of their search).
+/// det M(w) / prod (w - w_j) over known zeros (the product as a [`LogProduct`]).
 fn deflated<S: Characteristic>(sys: &S, known: &[C64], w: C64) -> Result<Scaled, ModelError> {
     let (unit, log_modulus) = sys.det_scaled(w)?;
-    let mut d = Scaled { unit, log_modulus };
-    let mut product = C64::new(1.0, 0.0);
-    let mut fold = |product: &mut C64| {
-        let q = Scaled::of(*product);
-        d.unit *= q.unit.conj();
-        d.log_modulus -= q.log_modulus;
-        *product = C64::new(1.0, 0.0);
-    };
+    let mut product = LogProduct::new();
     for r in known {
-        product *= w - r;
-        let size = product.re.abs() + product.im.abs();
-        if !(1e-150..=1e150).contains(&size) {
-            fold(&mut product);
-        }
+        product.mul(w - r);
     }
-    fold(&mut product);
-    Ok(d)
+    let (u, l) = product.finish();
+    Ok(Scaled {
+        unit: unit * u.conj(),
+        log_modulus: log_modulus - l,
+    })
 }
 
 /// Largest accepted phase increment between samples [rad].
@@ -544,7 +526,9 @@ mod tests {
         for log_scale in [-160.0f64, -300.0, -2000.0] {
             // g(w) = e^{log_scale} (w - 1)(w - 2i), sampled as a scaled number.
             let g = |w: C64| {
-                let mut s = Scaled::of((w - 1.0) * (w - C64::new(0.0, 2.0)));
+                let (unit, log_modulus) =
+                    crate::system::unit_and_log((w - 1.0) * (w - C64::new(0.0, 2.0)));
+                let mut s = Scaled { unit, log_modulus };
                 s.log_modulus += log_scale;
                 Ok(s)
             };

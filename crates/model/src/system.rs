@@ -145,6 +145,47 @@ pub(crate) fn unit_and_log(z: C64) -> (C64, f64) {
     (z / r, r.ln())
 }
 
+/// A product of complex factors as a unit phase factor and the logarithm of its modulus,
+/// carried as a complex number and split only when it leaves [1e-150, 1e150] (a train's
+/// deflation over hundreds of zeros and its pivots: one logarithm per factor had been a sixth
+/// of eight coaches' search).
+pub(crate) struct LogProduct {
+    unit: C64,
+    log_modulus: f64,
+    product: C64,
+}
+
+impl LogProduct {
+    pub(crate) fn new() -> LogProduct {
+        LogProduct {
+            unit: C64::new(1.0, 0.0),
+            log_modulus: 0.0,
+            product: C64::new(1.0, 0.0),
+        }
+    }
+
+    pub(crate) fn mul(&mut self, z: C64) {
+        self.product *= z;
+        let size = self.product.re.abs() + self.product.im.abs();
+        if !(1e-150..=1e150).contains(&size) {
+            self.fold();
+        }
+    }
+
+    fn fold(&mut self) {
+        let (u, l) = unit_and_log(self.product);
+        self.unit *= u;
+        self.log_modulus += l;
+        self.product = C64::new(1.0, 0.0);
+    }
+
+    /// The product's unit phase factor and the logarithm of its modulus.
+    pub(crate) fn finish(mut self) -> (C64, f64) {
+        self.fold();
+        (self.unit, self.log_modulus)
+    }
+}
+
 /// The Newton ratio det / det' from the determinant itself (forward difference with relative
 /// step 1e-8, far below the 1e-6 relative spacing of the nearly coincident wheelset modes; its
 /// error slows Newton's last digits only, not the point it converges to).

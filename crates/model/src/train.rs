@@ -223,29 +223,19 @@ fn distinct_separations(x: &[f64]) -> (Vec<f64>, Vec<usize>) {
     (values, index)
 }
 
-/// det a as a unit phase and the logarithm of its modulus, from its LU factors.
+/// det a as a unit phase and the logarithm of its modulus, from its LU factors (the pivots'
+/// product as a [`crate::system::LogProduct`]).
 fn log_det(a: DMatrix<num_complex::Complex64>) -> (num_complex::Complex64, f64) {
-    use num_complex::Complex64 as C64;
     let lu = a.lu();
-    let mut unit: C64 = lu.p().determinant();
-    let mut log_modulus = 0.0;
-    // The pivots' product, split into phase and logarithm only when it leaves [1e-150, 1e150].
-    let mut product = C64::new(1.0, 0.0);
-    let mut fold = |product: &mut C64| {
-        let r = product.norm();
-        unit *= *product / r;
-        log_modulus += r.ln();
-        *product = C64::new(1.0, 0.0);
-    };
+    let mut product = crate::system::LogProduct::new();
     for x in lu.u().diagonal().iter() {
-        product *= x;
-        let size = product.re.abs() + product.im.abs();
-        if !(1e-150..=1e150).contains(&size) {
-            fold(&mut product);
-        }
+        product.mul(*x);
     }
-    fold(&mut product);
-    (unit, log_modulus)
+    let (unit, log_modulus) = product.finish();
+    (
+        lu.p().determinant::<num_complex::Complex64>() * unit,
+        log_modulus,
+    )
 }
 
 /// The zeros of the linearisation T(c) + d T'(c) about c as offsets nu = -d, nearest zero
@@ -645,11 +635,7 @@ impl Train {
         let s_ref = self.contact[0].0;
         let scale = W_REF * W_REF;
         let mut d = DMatrix::<C64>::zeros(m, m);
-        let (separations, index) = &self.separations;
-        let greens: Vec<C64> = separations
-            .iter()
-            .map(|&eta| factored.green_value(eta))
-            .collect();
+        let (greens, index) = (self.greens(&factored), &self.separations.1);
         for j in 0..m {
             let (s_h, k_h) = self.contact[j];
             d[(j, j)] += s_ref / (s_h + k_h * w);
@@ -682,8 +668,9 @@ impl Train {
             if !regular {
                 return Ok(None);
             }
-            unit *= block_det / block_det.norm();
-            log_modulus += block_det.norm().ln();
+            let (u, l) = crate::system::unit_and_log(block_det);
+            unit *= u;
+            log_modulus += l;
             if wheels.is_empty() {
                 continue;
             }
@@ -713,6 +700,15 @@ impl Train {
             }
         }
         Ok(Some(((unit, log_modulus), d)))
+    }
+
+    /// B at each distinct separation of [`Train::separations`], once (equal bits, equal values).
+    fn greens(&self, factored: &crate::beam::Factored) -> Vec<num_complex::Complex64> {
+        self.separations
+            .0
+            .iter()
+            .map(|&eta| factored.green_value(eta))
+            .collect()
     }
 
     fn add(&mut self, name: String, inertia: f64, gravity_mass: f64) -> usize {
@@ -841,12 +837,7 @@ impl Train {
         let (mass, c, k) = (&self.inertia, &self.c_matrix, &self.k_matrix);
         let s_ref = self.contact[0].0;
         let mut a = DMatrix::<C64>::zeros(n + m, n + m);
-        // Each distinct separation's Green's function once (equal bits, equal values).
-        let (separations, index) = &self.separations;
-        let greens: Vec<C64> = separations
-            .iter()
-            .map(|&eta| beam.green_value(eta))
-            .collect();
+        let (greens, index) = (self.greens(&beam), &self.separations.1);
         // The vehicle's rows divided by the inertia and by a constant W_REF^2 (entries of order
         // one over the search region: the determinant of a train's 50 or more rows stays far
         // from overflow; a constant changes neither its zeros nor its phase).

@@ -172,7 +172,8 @@ impl Train {
             } else {
                 Err(ModelError::TrainSpectrum {
                     reason: format!(
-                        "the search from its {} vehicles failed ({e}), and the search from                          nothing is not tried beyond {FROM_NOTHING_PARTS} (it takes minutes)",
+                        "the search from its {} vehicles failed ({e}), and the search from \
+                         nothing is not tried beyond {FROM_NOTHING_PARTS} (it takes minutes)",
                         self.blocks.len()
                     ),
                 })
