@@ -11,7 +11,8 @@ use crate::fmu::{
 use crate::model::forced::continuum::FitSettings;
 use crate::model::forced::realization::{OUTPUTS, PROBE};
 use crate::model::forced::stepper::{ForcedState, Inputs};
-use crate::model::forced::{ForcedResponse, INPUTS};
+use crate::model::forced::{ForcedResponse, Input, INPUTS};
+use crate::model::geometry::WheelPath;
 use crate::model::{
     FreeResponse, InitialOffsets, ModalState, ModelError, Outputs, RailRow, RawModalState,
     VehicleSelection,
@@ -38,6 +39,8 @@ pub struct Solved {
     outputs_fresh: bool,
     /// contact_i.lost at the state's time.
     lost: [bool; 2],
+    /// The built-in track geometry under the wheels (`geometry.*`), if any.
+    path: Option<WheelPath>,
 }
 
 impl Solved {
@@ -48,6 +51,13 @@ impl Solved {
         forced: Result<Box<ForcedResponse>, String>,
     ) -> Solved {
         let drive = forced.as_ref().ok().map(|f| f.model.quiet());
+        let profile = setup.geometry.profile().unwrap_or_default();
+        let path = (!profile.is_flat()).then(|| WheelPath {
+            profile,
+            wheel_x: setup.params.oriented_lengths().to_vec(),
+            input: vec![Input::Irregularity1.index(), Input::Irregularity2.index()],
+            v: setup.params.v,
+        });
         Solved {
             setup,
             probe: response.rail_row(setup.probe_xi),
@@ -59,6 +69,16 @@ impl Solved {
             forced_probe: 0.0,
             outputs_fresh: false,
             lost: [false; 2],
+            path,
+        }
+    }
+
+    /// The inputs the model sees at the state's time: the master's plus the built-in
+    /// geometry under each wheel.
+    fn effective(&self, inputs: &Inputs) -> Inputs {
+        match &self.path {
+            Some(path) => path.inputs_at(inputs, self.modal.time()),
+            None => *inputs,
         }
     }
 
@@ -66,6 +86,7 @@ impl Solved {
     /// the rail in its static bowl (initial.rail_static), with the inputs' start values (a
     /// rail irregularity present from the start is no impulse).
     fn start_drive(&mut self, inputs: &Inputs) {
+        let inputs = &self.effective(inputs);
         if let (Ok(f), Some(d)) = (&self.forced, self.drive.as_mut()) {
             let offsets = if self.setup.rail_static {
                 self.setup.initial
@@ -113,6 +134,7 @@ impl Solved {
 
     /// Forms every output at the state's time: the free response plus the forced part.
     fn refresh(&mut self, inputs: &Inputs) {
+        let inputs = &self.effective(inputs);
         self.response.outputs_into(&self.modal, &mut self.outputs);
         self.forced_probe = 0.0;
         if let (Ok(f), Some(d)) = (&self.forced, &self.drive) {
@@ -174,6 +196,14 @@ fn solve(setup: &Setup) -> Result<Solved, ModelError> {
         if let Err(why) = &forced {
             return Err(ModelError::ForcedUnavailable {
                 option: "initial.rail_static",
+                why: why.clone(),
+            });
+        }
+    }
+    if !setup.geometry.is_flat() {
+        if let Err(why) = &forced {
+            return Err(ModelError::ForcedUnavailable {
+                option: "the track geometry (geometry.*)",
                 why: why.clone(),
             });
         }
@@ -514,10 +544,20 @@ impl FmuModel for TrackVehicle {
             }
         }
         solved.modal.check_step(h).map_err(step_failed)?;
+        let t = solved.modal.time();
         if let (Ok(f), Some(d)) = (&solved.forced, solved.drive.as_mut()) {
-            if !d.is_quiet(inputs) {
-                f.model.check_step(d, inputs, h).map_err(step_failed)?;
-                f.model.step(d, inputs, h);
+            match &solved.path {
+                // Through every breakpoint a wheel crosses, exactly (atomic: the forced state
+                // is unchanged if a stretch fails).
+                Some(path) if path.active(t, h) => {
+                    path.step(&f.model, d, inputs, t, h).map_err(step_failed)?;
+                    inputs.advance(h);
+                }
+                _ if !d.is_quiet(inputs) => {
+                    f.model.check_step(d, inputs, h).map_err(step_failed)?;
+                    f.model.step(d, inputs, h);
+                }
+                _ => {}
             }
         } else if !inputs.is_zero() {
             let why = solved.forced.as_ref().err().cloned().unwrap_or_default();
@@ -757,7 +797,8 @@ impl FmuModel for TrackVehicle {
     }
 
     /// Exact: the free response's modal terms carry w_k^n, the forced part's modes
-    /// lambda_k^n with the inputs' drive (inputs linear in time).
+    /// lambda_k^n with the inputs' drive (inputs linear in time; the built-in geometry's
+    /// curvature is not in them).
     fn get_output_derivatives(
         &mut self,
         state: FmiState,
@@ -770,7 +811,9 @@ impl FmuModel for TrackVehicle {
         let Some(s) = self.solved.as_ref() else {
             return Err(FmuError::Model("the model is not solved".into()));
         };
-        let inputs = &self.inputs;
+        // (With the built-in geometry under a wheel: its value and rate now, its curvature
+        // not: the derivatives are those of the profile's tangent there, docs/track.md.)
+        let inputs = &s.effective(&self.inputs);
         let forced = match (&s.forced, &s.drive) {
             (Ok(f), Some(d)) if !d.is_quiet(inputs) => Some((f, d)),
             _ => None,

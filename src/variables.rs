@@ -40,6 +40,8 @@ pub struct Setup {
     /// The band the forced response's transfers are held to [Hz] (docs/forced.md, "The 2 kHz
     /// band"): 500 to 2000.
     pub forced_band: f64,
+    /// The built-in track geometry under the wheels (docs/track.md).
+    pub geometry: crate::model::geometry::Features,
 }
 
 impl Default for Setup {
@@ -51,6 +53,7 @@ impl Default for Setup {
             sensor_x: 50.0,
             rail_static: false,
             forced_band: 500.0,
+            geometry: Default::default(),
         }
     }
 }
@@ -117,6 +120,8 @@ pub const INITIAL: Group = Group("initial");
 pub const PROBE: Group = Group("probe");
 pub const SENSOR: Group = Group("sensor");
 pub const FORCED: Group = Group("forced");
+/// The built-in track geometry (`geometry.*`, crates/model/src/geometry.rs).
+pub const GEOMETRY: Group = Group("geometry");
 
 /// TrackVehicle's variable rows.
 pub type Variable = crate::fmu::Variable<Access>;
@@ -163,11 +168,21 @@ const INITIAL_BOUNCE: Dependencies =
     on_model_initial_and(&["actuator1.F", "actuator2.F", "carbody.F"]);
 const INITIAL_PITCH: Dependencies =
     on_model_initial_and(&["actuator1.F", "actuator2.F", "carbody.M"]);
-const INITIAL_R: Dependencies = on_model_initial_and(&["irregularity1.r", "irregularity2.r"]);
+/// The irregularities' and the built-in geometry's (a feature under a wheel at the release acts
+/// as an irregularity present from the start).
+const fn on_model_initial_geometry_and(names: &'static [&'static str]) -> Dependencies {
+    Dependencies {
+        groups: &[MODEL, LOAD, INITIAL, GEOMETRY],
+        names,
+        kind: None,
+    }
+}
+const INITIAL_R: Dependencies =
+    on_model_initial_geometry_and(&["irregularity1.r", "irregularity2.r"]);
 const INITIAL_R_FA1: Dependencies =
-    on_model_initial_and(&["irregularity1.r", "irregularity2.r", "actuator1.F"]);
+    on_model_initial_geometry_and(&["irregularity1.r", "irregularity2.r", "actuator1.F"]);
 const INITIAL_R_FA2: Dependencies =
-    on_model_initial_and(&["irregularity1.r", "irregularity2.r", "actuator2.F"]);
+    on_model_initial_geometry_and(&["irregularity1.r", "irregularity2.r", "actuator2.F"]);
 /// No dependency on any input during stepping.
 const NONE: Dependencies = Dependencies::NONE;
 /// Direct feed-through of the inputs (ModelStructure/Outputs), checked against the forced
@@ -877,14 +892,96 @@ pub const INTEGERS: [Variable; 1] = [Variable {
 }];
 
 /// Parameters added after the inputs, so that earlier value references stay.
-pub const LATE_PARAMETERS: [Variable; 1] = [param!(
-    "forced.band",
-    "Hz",
-    None,
-    FORCED,
-    "band the forced response's transfers are held to (1 % of abs(H) or 0.1 % of its largest, from 0.1 Hz), 500 to 2000 Hz: 2000 for the contact forces of short defects, at about ten times the start-up and 50 instead of 28 modes with the defaults (docs/forced.md)",
-    |s| s.forced_band
-)];
+pub const LATE_PARAMETERS: [Variable; 11] = [
+    param!(
+        "forced.band",
+        "Hz",
+        None,
+        FORCED,
+        "band the forced response's transfers are held to (1 % of abs(H) or 0.1 % of its largest, from 0.1 Hz), 500 to 2000 Hz: 2000 for the contact forces of short defects, at about ten times the start-up and 50 instead of 28 modes with the defaults (docs/forced.md)",
+        |s| s.forced_band
+    ),
+    param!(
+        "geometry.dip.x",
+        "m",
+        None,
+        GEOMETRY,
+        "start of a cosine dip r = depth (1 - cos(2 pi (x - geometry.dip.x) / length)) / 2 in the track coordinate of contact1.x (x = wheel position + v t), -1e6 to 1e6 m (docs/track.md)",
+        |s| s.geometry.dip_x
+    ),
+    param!(
+        "geometry.dip.length",
+        "m",
+        None,
+        GEOMETRY,
+        "length of the cosine dip, > 0",
+        |s| s.geometry.dip_length
+    ),
+    param!(
+        "geometry.dip.depth",
+        "m",
+        Some("mm"),
+        GEOMETRY,
+        "depth of the cosine dip (positive down, like irregularity1.r), within +-0.1 m; 0: no dip",
+        |s| s.geometry.dip_depth
+    ),
+    param!(
+        "geometry.joint.x",
+        "m",
+        None,
+        GEOMETRY,
+        "position of a dipped joint (two straight ramps meeting at the joint) in the track coordinate of contact1.x, -1e6 to 1e6 m",
+        |s| s.geometry.joint_x
+    ),
+    param!(
+        "geometry.joint.angle",
+        "rad",
+        None,
+        GEOMETRY,
+        "total dip angle 2 alpha of the dipped joint (each ramp's slope alpha), 0 to 0.1 rad; 0: no joint",
+        |s| s.geometry.joint_angle
+    ),
+    param!(
+        "geometry.joint.half_length",
+        "m",
+        None,
+        GEOMETRY,
+        "length of each ramp of the dipped joint, > 0 (depth at the joint: angle x half_length / 2)",
+        |s| s.geometry.joint_half_length
+    ),
+    param!(
+        "geometry.sine.start",
+        "m",
+        None,
+        GEOMETRY,
+        "start of a sinusoid r = amplitude sin(2 pi (x - start) / wavelength), track coordinate of contact1.x, -1e6 to 1e6 m",
+        |s| s.geometry.sine_start
+    ),
+    param!(
+        "geometry.sine.end",
+        "m",
+        None,
+        GEOMETRY,
+        "end of the sinusoid (after its start, at most 1e5 wavelengths)",
+        |s| s.geometry.sine_end
+    ),
+    param!(
+        "geometry.sine.wavelength",
+        "m",
+        None,
+        GEOMETRY,
+        "wavelength of the sinusoid, > 0",
+        |s| s.geometry.sine_wavelength
+    ),
+    param!(
+        "geometry.sine.amplitude",
+        "m",
+        Some("mm"),
+        GEOMETRY,
+        "amplitude of the sinusoid, within +-0.1 m; 0: no sinusoid",
+        |s| s.geometry.sine_amplitude
+    ),
+];
 
 /// Number of Real variables.
 pub const REALS: usize =
@@ -971,6 +1068,7 @@ impl Setup {
                 });
             }
         }
+        self.geometry.profile()?;
         if !(500.0..=2000.0).contains(&self.forced_band) {
             return Err(crate::model::ModelError::InvalidParameter {
                 name: "forced.band",

@@ -4,6 +4,7 @@
 
 use trackvehicle::model::forced::stepper::Inputs;
 use trackvehicle::model::forced::{ForcedResponse, Input, INPUTS};
+use trackvehicle::model::geometry::{Profile, WheelPath};
 use trackvehicle::model::{Channel, InitialOffsets, Params, StaticSolution};
 use trackvehicle_reference::fe::{simulate, FeConfig, FeStart, SmoothRail};
 use trackvehicle_reference::{cosine_dip, CosineDip, DipMetrics, SignalStats};
@@ -50,7 +51,8 @@ fn run_forced(
 /// The converged finite-element reference of docs/validation.md ("Finite-element reference for
 /// the cosine dip": h = 5 cm with interior flexibility, dt = 1/24000 s, Richardson; every
 /// metric converged to better than 5e-6) against the forced model stepped on the same time
-/// grid with the dip's piecewise-linear interpolant: all ten metrics within 2 %.
+/// grid with the dip's piecewise-linear interpolant: all ten metrics within 2 % (measured
+/// 0.017 %); and with the dip built into the model (geometry.rs), within 0.1 % (measured 0.002 %).
 #[test]
 fn cosine_dip_at_30_m_per_s_matches_the_finite_element_solver() {
     let p = Params::default();
@@ -97,6 +99,47 @@ fn cosine_dip_at_30_m_per_s_matches_the_finite_element_solver() {
             100.0 * rel
         );
         assert!(rel.abs() < 0.02, "{name}: {got} vs {want}");
+    }
+    // The same dip built into the model (geometry.rs: the cosine itself, stepped exactly
+    // through its pieces) instead of its piecewise-linear interpolant through the step ends.
+    let path = WheelPath {
+        profile: Profile::cosine_dip("dip", dip.x0, dip.length, dip.depth).unwrap(),
+        wheel_x: l.to_vec(),
+        input: vec![Input::Irregularity1.index(), Input::Irregularity2.index()],
+        v,
+    };
+    let none: Inputs = Inputs::default();
+    let mut s = forced.model.quiet();
+    let mut built_in: Vec<Vec<f64>> = Vec::with_capacity(steps + 1);
+    for n in 0..=steps {
+        let t = n as f64 * dt;
+        if n > 0 {
+            path.step(&forced.model, &mut s, &none, t - dt, dt).unwrap();
+        }
+        let u = path.inputs_at(&none, t);
+        built_in.push(
+            channels
+                .iter()
+                .map(|c| forced.model.output(&s, &u, c.index()))
+                .collect(),
+        );
+    }
+    let col = |k: usize| -> Vec<f64> { built_in.iter().map(|r| r[k]).collect() };
+    let dynamic_force = [0, 1].map(|i| SignalStats::of(&t, &col(i)));
+    let geometry = DipMetrics {
+        dynamic_force,
+        carbody_acceleration: SignalStats::of(&t, &col(2)),
+        min_contact_force: [0, 1].map(|i| fe.static_force[i] + dynamic_force[i].min),
+    };
+    for ((name, want), (_, got)) in fe.metrics.named().iter().zip(geometry.named()) {
+        let rel = (got - want) / want.abs();
+        println!(
+            "{name}: finite elements {want:.6e}, built-in dip {got:.6e} ({:+.3} %)",
+            100.0 * rel
+        );
+        // (Measured within 0.002 %: the interpolant's error, 0.017 % above, is gone; the
+        // finite elements are converged to 5e-6.)
+        assert!(rel.abs() < 1e-3, "{name}: {got} vs {want}");
     }
 }
 

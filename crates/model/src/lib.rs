@@ -14,6 +14,7 @@ pub mod dd;
 pub mod diagnosis;
 pub mod error;
 pub mod forced;
+pub mod geometry;
 pub mod params;
 pub mod response;
 pub mod spectrum;

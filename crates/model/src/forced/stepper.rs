@@ -42,6 +42,33 @@ fn phi2(z: C64) -> C64 {
     }
 }
 
+/// e^z and phi_1(z) ... phi_4(z), phi_n(z) = sum_k z^k / (k + n)!: by the series where |z| < 2,
+/// else by phi_(n+1) = (phi_n - 1/n!) / z from phi_1 (each step divides the error by |z|).
+fn phi_sequence(z: C64) -> [C64; 5] {
+    let mut out = [C64::new(0.0, 0.0); 5];
+    out[0] = z.exp();
+    if z.norm_sqr() < 4.0 {
+        // 1/(n)! then the series of each phi_n to 30 terms (2^30 / 30! < 1e-23).
+        for (n, o) in out.iter_mut().enumerate().skip(1) {
+            let mut term = C64::new(1.0 / (1..=n).map(|k| k as f64).product::<f64>(), 0.0);
+            let mut sum = term;
+            for k in 1..30 {
+                term = term * z / (k + n) as f64;
+                sum += term;
+            }
+            *o = sum;
+        }
+    } else {
+        out[1] = phi1(z);
+        let mut fact = 1.0;
+        for n in 1..4 {
+            out[n + 1] = (out[n] - 1.0 / fact) / z;
+            fact *= (n + 1) as f64;
+        }
+    }
+    out
+}
+
 /// The diagonalised forced-response model.
 #[derive(Debug, Clone, PartialEq)]
 pub struct ForcedModel {
@@ -503,6 +530,49 @@ impl ForcedModel {
         if ramp {
             inputs.advance(h);
         }
+    }
+
+    /// Advances by h with each input a cubic over the step, u_i(t_0 + tau) = sum_n c[i][n]
+    /// tau^n (the track geometry under the wheels, geometry.rs): exactly, from
+    /// int_0^h e^{lambda (h - tau)} tau^n dtau = n! h^(n+1) phi_(n+1)(lambda h),
+    ///
+    /// ```text
+    /// zeta_k(t_0 + h) = e^{lambda_k h} zeta_k + sum_n n! h^(n+1) phi_(n+1)(lambda_k h) beta_k . c_n.
+    /// ```
+    ///
+    /// The caller forms the inputs at t_0 + h for the outputs. An error (the state unchanged)
+    /// where an amplitude would leave the floating-point range.
+    pub fn step_cubic(
+        &self,
+        s: &mut ForcedState,
+        c: &[[f64; 4]],
+        h: f64,
+    ) -> Result<(), ModelError> {
+        assert_eq!(c.len(), self.inputs, "one cubic per input");
+        let mut next = Vec::with_capacity(s.n);
+        for (k, lam) in self.lambda.iter().enumerate() {
+            let phi = phi_sequence(lam * h);
+            let mut z = phi[0] * s.zeta(k);
+            let mut scale = h;
+            for (n, phi_n) in phi[1..].iter().enumerate() {
+                let drive: C64 = (0..self.inputs)
+                    .map(|i| self.beta[k * self.inputs + i] * c[i][n])
+                    .sum();
+                z += scale * phi_n * drive;
+                scale *= h * (n + 1) as f64;
+            }
+            let representable = z.norm() < 1e300; // false for NaN too
+            if !representable {
+                return Err(ModelError::ForcedOverflow { lambda: *lam });
+            }
+            next.push(z);
+        }
+        for (k, z) in next.into_iter().enumerate() {
+            s.zr[k] = z.re;
+            s.zi[k] = z.im;
+        }
+        s.at_rest = false;
+        Ok(())
     }
 
     /// The feed-through of the inputs and their rates to output `o`.

@@ -1,0 +1,696 @@
+//! Track geometry inside the model: the vertical irregularity r(x) of the rail (positive for a
+//! dip, z down, like the `irregularityN.r` inputs) as a piecewise cubic in the track coordinate
+//! x, zero outside its pieces, and what a wheel at x = X + v t sees of it over a step: a cubic
+//! in time between the breakpoints it crosses, which the forced response steps exactly
+//! ([`crate::forced::stepper::ForcedModel::step_cubic`]).
+//!
+//! Built-in features (docs/track.md): the cosine dip, the dipped joint, a sinusoid over a
+//! stretch, and a measured profile (CSV `x,r`, linear between samples). Features add: a
+//! [`Profile`] is their sum on the union of their breakpoints.
+//!
+//! The cosine dip and the sinusoid are held as cubic Hermite interpolants of their closed
+//! forms (value and slope exact at every breakpoint): with [`PIECES_PER_WAVE`] pieces per
+//! period the profile is within (2 pi / 64)^4 / 384 = 2.4e-7 of the feature's amplitude of
+//! the closed form everywhere, 1.2e-10 m for a 1 mm dip: 0.3 N of the default contact
+//! spring's force. The dipped joint and the measured profile are piecewise linear: held
+//! exactly.
+
+use std::fmt;
+
+use crate::error::ModelError;
+use crate::forced::stepper::{ForcedModel, ForcedState, InputVector, Inputs};
+
+/// Pieces per period of a cosine dip or sinusoid.
+pub const PIECES_PER_WAVE: usize = 64;
+
+/// The largest irregularity a profile may hold [m] (a tenth of a metre: far beyond any track
+/// defect; larger values are a unit error).
+pub const R_LIMIT: f64 = 0.1;
+
+/// One piece: r(x) = sum_n c[n] (x - x0)^n on [x0, x1).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Piece {
+    pub x0: f64,
+    pub x1: f64,
+    pub c: [f64; 4],
+}
+
+impl Piece {
+    /// The same cubic expanded about x0 + delta: c'_m = sum_{n >= m} C(n, m) c_n delta^(n - m).
+    fn about(&self, delta: f64) -> [f64; 4] {
+        let c = self.c;
+        [
+            c[0] + delta * (c[1] + delta * (c[2] + delta * c[3])),
+            c[1] + delta * (2.0 * c[2] + 3.0 * delta * c[3]),
+            c[2] + 3.0 * delta * c[3],
+            c[3],
+        ]
+    }
+
+    /// r and dr/dx at x (within the piece).
+    fn value(&self, x: f64) -> [f64; 2] {
+        let [a, b, c, d] = self.c;
+        let xi = x - self.x0;
+        [
+            a + xi * (b + xi * (c + xi * d)),
+            b + xi * (2.0 * c + 3.0 * xi * d),
+        ]
+    }
+}
+
+/// Why a profile was refused: which field, its value, and what is allowed.
+#[derive(Debug, Clone, PartialEq)]
+pub struct GeometryError {
+    pub what: String,
+}
+
+impl fmt::Display for GeometryError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.what)
+    }
+}
+
+impl std::error::Error for GeometryError {}
+
+fn refuse<T>(what: String) -> Result<T, GeometryError> {
+    Err(GeometryError { what })
+}
+
+fn finite(name: &str, x: f64) -> Result<(), GeometryError> {
+    if x.is_finite() {
+        Ok(())
+    } else {
+        refuse(format!("{name} = {x}: must be a finite number"))
+    }
+}
+
+fn positive(name: &str, x: f64, unit: &str) -> Result<(), GeometryError> {
+    if x.is_finite() && x > 0.0 {
+        Ok(())
+    } else {
+        refuse(format!("{name} = {x} {unit}: must be a positive number"))
+    }
+}
+
+fn bounded(name: &str, x: f64) -> Result<(), GeometryError> {
+    if x.is_finite() && x.abs() <= R_LIMIT {
+        Ok(())
+    } else {
+        refuse(format!(
+            "{name} = {x} m: must be within +-{R_LIMIT} m (an irregularity in metres)"
+        ))
+    }
+}
+
+/// A vertical profile: sorted pieces that do not overlap (zero between and outside them).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct Profile {
+    pieces: Vec<Piece>,
+}
+
+impl Profile {
+    /// No irregularity.
+    pub fn flat() -> Profile {
+        Profile::default()
+    }
+
+    /// Whether the profile is zero everywhere.
+    pub fn is_flat(&self) -> bool {
+        self.pieces.is_empty()
+    }
+
+    /// The pieces, sorted.
+    pub fn pieces(&self) -> &[Piece] {
+        &self.pieces
+    }
+
+    /// The cosine dip r = depth (1 - cos(2 pi (x - start) / length)) / 2 on [start, start +
+    /// length] (the 1 mm x 1 m dip of the finite-element checks: depth 1e-3, length 1).
+    /// `name` prefixes the parameters in a refusal (`geometry.dip`: `geometry.dip.length = -1
+    /// m: must be a positive number`).
+    pub fn cosine_dip(
+        name: &str,
+        start: f64,
+        length: f64,
+        depth: f64,
+    ) -> Result<Profile, GeometryError> {
+        finite(&format!("{name}.x"), start)?;
+        positive(&format!("{name}.length"), length, "m")?;
+        bounded(&format!("{name}.depth"), depth)?;
+        let k = 2.0 * std::f64::consts::PI / length;
+        let f = |x: f64| {
+            let t = k * (x - start);
+            [0.5 * depth * (1.0 - t.cos()), 0.5 * depth * k * t.sin()]
+        };
+        Ok(Profile::hermite(start, start + length, PIECES_PER_WAVE, f))
+    }
+
+    /// The sinusoid r = amplitude sin(2 pi (x - start) / wavelength) on [start, end].
+    pub fn sinusoid(
+        name: &str,
+        start: f64,
+        end: f64,
+        wavelength: f64,
+        amplitude: f64,
+    ) -> Result<Profile, GeometryError> {
+        finite(&format!("{name}.start"), start)?;
+        finite(&format!("{name}.end"), end)?;
+        if end <= start {
+            return refuse(format!(
+                "{name}.end = {end} m: must be after {name}.start ({start} m)"
+            ));
+        }
+        positive(&format!("{name}.wavelength"), wavelength, "m")?;
+        bounded(&format!("{name}.amplitude"), amplitude)?;
+        let waves = (end - start) / wavelength;
+        if waves > 1e5 {
+            return refuse(format!(
+                "{name}: {waves:.3e} wavelengths from {name}.start to {name}.end: at most 1e5 (a shorter stretch or a longer {name}.wavelength)"
+            ));
+        }
+        let k = 2.0 * std::f64::consts::PI / wavelength;
+        let f = |x: f64| {
+            let t = k * (x - start);
+            [amplitude * t.sin(), amplitude * k * t.cos()]
+        };
+        let pieces = ((waves * PIECES_PER_WAVE as f64).ceil() as usize).max(1);
+        Ok(Profile::hermite(start, end, pieces, f))
+    }
+
+    /// The dipped joint: two straight ramps of slope angle / 2 meeting at the joint, r =
+    /// (angle / 2) (half_length - |x - joint|) within half_length of it (`angle` the total dip
+    /// angle 2 alpha of the Jenkins formula [rad]; depth at the joint angle half_length / 2).
+    pub fn dipped_joint(
+        name: &str,
+        joint: f64,
+        angle: f64,
+        half_length: f64,
+    ) -> Result<Profile, GeometryError> {
+        finite(&format!("{name}.x"), joint)?;
+        positive(&format!("{name}.half_length"), half_length, "m")?;
+        if !(angle.is_finite() && angle > 0.0 && angle <= 0.1) {
+            return refuse(format!(
+                "{name}.angle = {angle} rad: must be in (0, 0.1] (the total dip angle 2 alpha; 0.01 to 0.04 on real track)"
+            ));
+        }
+        bounded(
+            &format!("{name}.angle x {name}.half_length / 2 (the depth at the joint)"),
+            0.5 * angle * half_length,
+        )?;
+        let a = 0.5 * angle;
+        Ok(Profile {
+            pieces: vec![
+                Piece {
+                    x0: joint - half_length,
+                    x1: joint,
+                    c: [0.0, a, 0.0, 0.0],
+                },
+                Piece {
+                    x0: joint,
+                    x1: joint + half_length,
+                    c: [a * half_length, -a, 0.0, 0.0],
+                },
+            ],
+        })
+    }
+
+    /// A measured profile: CSV with the header `x,r` (metres; x increasing, r positive for a
+    /// dip), linear between samples, zero outside them (a sample at either end that is not
+    /// zero is a step there).
+    pub fn from_csv(text: &str) -> Result<Profile, GeometryError> {
+        let mut lines = text
+            .lines()
+            .enumerate()
+            .map(|(k, l)| (k + 1, l.trim()))
+            .filter(|(_, l)| !l.is_empty());
+        match lines.next() {
+            Some((_, header)) if header.replace(' ', "") == "x,r" => {}
+            Some((n, header)) => {
+                return refuse(format!(
+                    "line {n}: the header is \"{header}\": must be \"x,r\" (metres)"
+                ))
+            }
+            None => {
+                return refuse(
+                    "the profile is empty: it needs the header x,r and two samples".into(),
+                )
+            }
+        }
+        let mut samples: Vec<(f64, f64)> = Vec::new();
+        for (n, line) in lines {
+            let mut fields = line.split(',').map(str::trim);
+            let (Some(x), Some(r), None) = (fields.next(), fields.next(), fields.next()) else {
+                return refuse(format!("line {n}: \"{line}\": must be two numbers, x,r"));
+            };
+            let parse = |name: &str, s: &str| -> Result<f64, GeometryError> {
+                s.parse::<f64>().map_err(|_| GeometryError {
+                    what: format!("line {n}: {name} = \"{s}\" is not a number"),
+                })
+            };
+            let (x, r) = (parse("x", x)?, parse("r", r)?);
+            finite(&format!("line {n}: x"), x)?;
+            bounded(&format!("line {n}: r"), r)?;
+            if let Some(&(last, _)) = samples.last() {
+                if x <= last {
+                    return refuse(format!(
+                        "line {n}: x = {x} m: must be greater than the sample before ({last} m)"
+                    ));
+                }
+            }
+            samples.push((x, r));
+        }
+        if samples.len() < 2 {
+            return refuse(format!(
+                "the profile has {} sample(s): it needs at least two",
+                samples.len()
+            ));
+        }
+        let pieces = samples
+            .windows(2)
+            .map(|w| {
+                let ((x0, r0), (x1, r1)) = (w[0], w[1]);
+                Piece {
+                    x0,
+                    x1,
+                    c: [r0, (r1 - r0) / (x1 - x0), 0.0, 0.0],
+                }
+            })
+            .collect();
+        Ok(Profile { pieces })
+    }
+
+    /// Cubic Hermite pieces of f = [r, dr/dx] on [a, b]: `n` equal pieces.
+    fn hermite(a: f64, b: f64, n: usize, f: impl Fn(f64) -> [f64; 2]) -> Profile {
+        let at = |k: usize| {
+            if k == n {
+                b
+            } else {
+                a + (b - a) * k as f64 / n as f64
+            }
+        };
+        let pieces = (0..n)
+            .map(|k| {
+                let (x0, x1) = (at(k), at(k + 1));
+                let h = x1 - x0;
+                let ([y0, d0], [y1, d1]) = (f(x0), f(x1));
+                let s = (y1 - y0) / h;
+                Piece {
+                    x0,
+                    x1,
+                    c: [
+                        y0,
+                        d0,
+                        (3.0 * s - 2.0 * d0 - d1) / h,
+                        (d0 + d1 - 2.0 * s) / (h * h),
+                    ],
+                }
+            })
+            .collect();
+        Profile { pieces }
+    }
+
+    /// The sum of profiles, on the union of their breakpoints.
+    pub fn sum(parts: &[Profile]) -> Profile {
+        let mut cuts: Vec<f64> = parts
+            .iter()
+            .flat_map(|p| p.pieces.iter().flat_map(|q| [q.x0, q.x1]))
+            .collect();
+        cuts.sort_by(f64::total_cmp);
+        cuts.dedup();
+        let mut pieces = Vec::new();
+        for w in cuts.windows(2) {
+            let (x0, x1) = (w[0], w[1]);
+            let mid = 0.5 * (x0 + x1);
+            let mut c = [0.0; 4];
+            let mut any = false;
+            for p in parts {
+                if let Some(q) = p.piece_at(mid) {
+                    for (s, t) in c.iter_mut().zip(q.about(x0 - q.x0)) {
+                        *s += t;
+                    }
+                    any = true;
+                }
+            }
+            if any {
+                pieces.push(Piece { x0, x1, c });
+            }
+        }
+        Profile { pieces }
+    }
+
+    /// The piece holding x (x0 <= x < x1), if any.
+    fn piece_at(&self, x: f64) -> Option<&Piece> {
+        let k = self.pieces.partition_point(|p| p.x0 <= x);
+        let p = self.pieces.get(k.checked_sub(1)?)?;
+        (x < p.x1).then_some(p)
+    }
+
+    /// r(x) and dr/dx (from the right at a breakpoint; zero outside the pieces).
+    pub fn value(&self, x: f64) -> [f64; 2] {
+        self.piece_at(x).map_or([0.0, 0.0], |p| p.value(x))
+    }
+
+    /// The first breakpoint after x (a piece's start or end), if any.
+    pub fn next_breakpoint(&self, x: f64) -> Option<f64> {
+        let k = self.pieces.partition_point(|p| p.x1 <= x);
+        let p = self.pieces.get(k)?;
+        Some(if p.x0 > x { p.x0 } else { p.x1 })
+    }
+
+    /// The cubic of the piece holding `inside`, expanded about x: r(x + xi) = sum_n c[n] xi^n
+    /// (`inside` a point of the stretch that starts at x, so that a stretch starting at a
+    /// breakpoint takes the piece after it whatever the rounding of x).
+    pub fn local(&self, x: f64, inside: f64) -> [f64; 4] {
+        self.piece_at(inside)
+            .map_or([0.0; 4], |p| p.about(x - p.x0))
+    }
+}
+
+/// The built-in features as parameters (the FMU's `geometry.*`, docs/track.md): each absent
+/// while its depth, angle or amplitude is zero. Positions in the frame of the `contact1.x`
+/// output (x = X_j + v t of wheel j).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Features {
+    /// Cosine dip: start [m], length [m], depth [m].
+    pub dip_x: f64,
+    pub dip_length: f64,
+    pub dip_depth: f64,
+    /// Dipped joint: position [m], total dip angle 2 alpha [rad], length of each ramp [m].
+    pub joint_x: f64,
+    pub joint_angle: f64,
+    pub joint_half_length: f64,
+    /// Sinusoid: start and end [m], wavelength [m], amplitude [m].
+    pub sine_start: f64,
+    pub sine_end: f64,
+    pub sine_wavelength: f64,
+    pub sine_amplitude: f64,
+}
+
+impl Default for Features {
+    fn default() -> Self {
+        Features {
+            dip_x: 20.0,
+            dip_length: 1.0,
+            dip_depth: 0.0,
+            joint_x: 20.0,
+            joint_angle: 0.0,
+            joint_half_length: 0.5,
+            sine_start: 20.0,
+            sine_end: 120.0,
+            sine_wavelength: 10.0,
+            sine_amplitude: 0.0,
+        }
+    }
+}
+
+impl Features {
+    /// Whether every feature is absent.
+    pub fn is_flat(&self) -> bool {
+        self.dip_depth == 0.0 && self.joint_angle == 0.0 && self.sine_amplitude == 0.0
+    }
+
+    /// The sum of the features present (positions within 1e6 m of the origin).
+    pub fn profile(&self) -> Result<Profile, ModelError> {
+        let invalid = |e: GeometryError| ModelError::InvalidGeometry { reason: e.what };
+        for (name, x) in [
+            ("geometry.dip.x", self.dip_x),
+            ("geometry.joint.x", self.joint_x),
+            ("geometry.sine.start", self.sine_start),
+            ("geometry.sine.end", self.sine_end),
+        ] {
+            if !(x.is_finite() && x.abs() <= 1e6) {
+                return Err(ModelError::InvalidParameter {
+                    name,
+                    value: x,
+                    allowed: "-1e6 to 1e6 [m]".into(),
+                });
+            }
+        }
+        let mut parts = Vec::new();
+        if self.dip_depth != 0.0 {
+            parts.push(
+                Profile::cosine_dip("geometry.dip", self.dip_x, self.dip_length, self.dip_depth)
+                    .map_err(invalid)?,
+            );
+        }
+        if self.joint_angle != 0.0 {
+            parts.push(
+                Profile::dipped_joint(
+                    "geometry.joint",
+                    self.joint_x,
+                    self.joint_angle,
+                    self.joint_half_length,
+                )
+                .map_err(invalid)?,
+            );
+        }
+        if self.sine_amplitude != 0.0 {
+            parts.push(
+                Profile::sinusoid(
+                    "geometry.sine",
+                    self.sine_start,
+                    self.sine_end,
+                    self.sine_wavelength,
+                    self.sine_amplitude,
+                )
+                .map_err(invalid)?,
+            );
+        }
+        Ok(match parts.len() {
+            0 => Profile::flat(),
+            1 => parts.remove(0),
+            _ => Profile::sum(&parts),
+        })
+    }
+}
+
+/// What the wheels see of a profile: each wheel at x_j(t) = X_j + v t (the `contactN.x`
+/// output's frame), its irregularity an input of the forced response.
+#[derive(Debug, Clone, PartialEq)]
+pub struct WheelPath {
+    pub profile: Profile,
+    /// X_j of each wheel (front first) [m].
+    pub wheel_x: Vec<f64>,
+    /// The forced response's input of each wheel's irregularity.
+    pub input: Vec<usize>,
+    /// Speed [m/s].
+    pub v: f64,
+}
+
+impl WheelPath {
+    /// Wheel j's r and dr/dt at time t.
+    pub fn at(&self, j: usize, t: f64) -> [f64; 2] {
+        let [r, slope] = self.profile.value(self.wheel_x[j] + self.v * t);
+        [r, self.v * slope]
+    }
+
+    /// The times in (t, t + h) at which a wheel crosses a breakpoint, sorted, without
+    /// duplicates closer than 1e-12 h (a cut shorter than that would be rounding).
+    pub fn cuts(&self, t: f64, h: f64) -> Vec<f64> {
+        let mut out = Vec::new();
+        if self.profile.is_flat() || self.v <= 0.0 {
+            return out;
+        }
+        let end = t + h;
+        for &x in &self.wheel_x {
+            let mut at = x + self.v * t;
+            while let Some(b) = self.profile.next_breakpoint(at) {
+                let tb = (b - x) / self.v;
+                if tb >= end {
+                    break;
+                }
+                if tb > t {
+                    out.push(tb);
+                }
+                at = b;
+            }
+        }
+        out.sort_by(f64::total_cmp);
+        out.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * h);
+        out.retain(|c| *c - t > 1e-12 * h && end - *c > 1e-12 * h);
+        out
+    }
+
+    /// Each input's cubic in time over [t, t + h) (a stretch between cuts): the wheels'
+    /// irregularity, zero for every other input.
+    pub fn cubics(&self, t: f64, h: f64, inputs: usize) -> Vec<[f64; 4]> {
+        let mut c = vec![[0.0; 4]; inputs];
+        let v = self.v;
+        for (j, &x) in self.wheel_x.iter().enumerate() {
+            let l = self.profile.local(x + v * t, x + v * (t + 0.5 * h));
+            let k = self.input[j];
+            for (n, (s, a)) in c[k].iter_mut().zip(l).enumerate() {
+                *s += a * v.powi(n as i32);
+            }
+        }
+        c
+    }
+
+    /// Whether any wheel is on a piece of the profile during [t, t + h].
+    pub fn active(&self, t: f64, h: f64) -> bool {
+        let Some((first, last)) = self.profile.pieces.first().zip(self.profile.pieces.last())
+        else {
+            return false;
+        };
+        self.wheel_x.iter().any(|&x| {
+            let (a, b) = (x + self.v * t, x + self.v * (t + h));
+            b >= first.x0 && a < last.x1
+        })
+    }
+}
+
+impl WheelPath {
+    /// Steps the forced response from t to t + h through every cut: each input the profile's
+    /// cubic under its wheel plus the external input, linear over the step (u + u_dot tau
+    /// from t). Exact for the profile whatever h. The state is unchanged where a stretch
+    /// would leave the floating-point range (the error names the mode).
+    pub fn step<U: InputVector>(
+        &self,
+        model: &ForcedModel,
+        s: &mut ForcedState,
+        external: &Inputs<U>,
+        t: f64,
+        h: f64,
+    ) -> Result<(), ModelError> {
+        let mut cuts = self.cuts(t, h);
+        cuts.insert(0, t);
+        cuts.push(t + h);
+        let (u, u_dot) = (external.u.as_ref(), external.u_dot.as_ref());
+        let mut next = s.clone();
+        for w in cuts.windows(2) {
+            let (a, b) = (w[0], w[1]);
+            let mut c = self.cubics(a, b - a, model.inputs());
+            for (i, ci) in c.iter_mut().enumerate() {
+                ci[0] += u[i] + u_dot[i] * (a - t);
+                ci[1] += u_dot[i];
+            }
+            model.step_cubic(&mut next, &c, b - a)?;
+        }
+        *s = next;
+        Ok(())
+    }
+
+    /// The inputs the outputs see at time t: `external` (its values and rates at t) plus the
+    /// profile's value and rate under each wheel.
+    pub fn inputs_at<U: InputVector + Clone>(&self, external: &Inputs<U>, t: f64) -> Inputs<U> {
+        let mut out = external.clone();
+        for j in 0..self.wheel_x.len() {
+            let [r, r_dot] = self.at(j, t);
+            out.u.as_mut()[self.input[j]] += r;
+            out.u_dot.as_mut()[self.input[j]] += r_dot;
+        }
+        out
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn the_dip_is_its_cosine_to_the_stated_bound() {
+        let p = Profile::cosine_dip("dip", 3.0, 1.0, 1e-3).unwrap();
+        let mut worst = 0.0f64;
+        for k in 0..=10_000 {
+            let x = 2.9 + 1.2 * k as f64 / 10_000.0;
+            let exact = if (3.0..=4.0).contains(&x) {
+                0.5e-3 * (1.0 - (2.0 * std::f64::consts::PI * (x - 3.0)).cos())
+            } else {
+                0.0
+            };
+            worst = worst.max((p.value(x)[0] - exact).abs());
+        }
+        let bound = 1e-3 * 0.5 * (2.0 * std::f64::consts::PI / 64.0f64).powi(4) / 384.0;
+        assert!(worst < bound && worst > 0.0, "{worst} against {bound}");
+    }
+
+    #[test]
+    fn features_add_and_a_wheel_sees_the_sum_as_cubics_in_time() {
+        let dip = Profile::cosine_dip("dip", 0.0, 2.0, 1e-3).unwrap();
+        let joint = Profile::dipped_joint("joint", 1.3, 0.02, 0.5).unwrap();
+        let both = Profile::sum(&[dip.clone(), joint.clone()]);
+        for k in 0..500 {
+            let x = -0.5 + 3.0 * k as f64 / 500.0;
+            let expect = dip.value(x)[0] + joint.value(x)[0];
+            assert!((both.value(x)[0] - expect).abs() < 1e-15, "at {x}");
+        }
+        let path = WheelPath {
+            profile: both.clone(),
+            wheel_x: vec![0.4, -1.0],
+            input: vec![1, 0],
+            v: 20.0,
+        };
+        let (t, h) = (0.0, 0.2);
+        let mut cuts = path.cuts(t, h);
+        cuts.insert(0, t);
+        cuts.push(t + h);
+        for w in cuts.windows(2) {
+            let c = path.cubics(w[0], w[1] - w[0], 3);
+            for f in [0.1, 0.5, 0.9] {
+                let tau = f * (w[1] - w[0]);
+                for (j, k) in [(0, 1), (1, 0)] {
+                    let poly = c[k][0] + tau * (c[k][1] + tau * (c[k][2] + tau * c[k][3]));
+                    let direct = path.at(j, w[0] + tau)[0];
+                    assert!(
+                        (poly - direct).abs() < 1e-15,
+                        "{poly} against {direct}, wheel {j} window {w:?} tau {tau} x {}",
+                        path.wheel_x[j] + path.v * (w[0] + tau)
+                    );
+                }
+                assert_eq!(c[2], [0.0; 4]);
+            }
+        }
+    }
+
+    #[test]
+    fn a_feature_is_refused_with_its_parameter_value_and_range() {
+        let mut f = Features {
+            dip_depth: 1e-3,
+            dip_length: -1.0,
+            ..Default::default()
+        };
+        let e = f.profile().unwrap_err().to_string();
+        assert!(
+            e.contains("geometry.dip.length = -1 m") && e.contains("positive"),
+            "{e}"
+        );
+        f.dip_length = 1.0;
+        f.joint_angle = 0.5;
+        let e = f.profile().unwrap_err().to_string();
+        assert!(
+            e.contains("geometry.joint.angle = 0.5") && e.contains("(0, 0.1]"),
+            "{e}"
+        );
+        f.joint_angle = 0.0;
+        f.sine_amplitude = 1e-3;
+        f.sine_end = 0.0;
+        let e = f.profile().unwrap_err().to_string();
+        assert!(
+            e.contains("geometry.sine.end = 0 m") && e.contains("after"),
+            "{e}"
+        );
+        f.sine_end = f64::NAN;
+        let e = f.profile().unwrap_err().to_string();
+        assert!(e.contains("geometry.sine.end") && e.contains("1e6"), "{e}");
+        assert!(Features::default().is_flat() && Features::default().profile().unwrap().is_flat());
+    }
+
+    #[test]
+    fn a_measured_profile_is_refused_with_its_line() {
+        let e = Profile::from_csv("x,r\n0,0\n1,0.001\n0.5,0\n").unwrap_err();
+        assert!(
+            e.what.contains("line 4") && e.what.contains("greater"),
+            "{e}"
+        );
+        let e = Profile::from_csv("x,z\n0,0\n").unwrap_err();
+        assert!(e.what.contains("header"), "{e}");
+        let e = Profile::from_csv("x,r\n0,abc\n1,0\n").unwrap_err();
+        assert!(e.what.contains("line 2") && e.what.contains("abc"), "{e}");
+        let e = Profile::from_csv("x,r\n0,1\n1,0\n").unwrap_err();
+        assert!(e.what.contains("0.1 m"), "{e}");
+        let p = Profile::from_csv("x,r\n0,0\n1,0.001\n3,0\n").unwrap();
+        assert_eq!(p.value(0.5), [0.0005, 0.001]);
+        assert_eq!(p.value(2.0), [0.0005, -0.0005]);
+        assert_eq!(p.value(3.5), [0.0, 0.0]);
+    }
+}

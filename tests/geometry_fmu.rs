@@ -1,0 +1,196 @@
+//! The built-in track geometry through TrackVehicle.fmu's C API (`geometry.*` parameters):
+//! independent of the communication step, adding to the irregularity inputs, refused with its
+//! parameter where it is invalid.
+
+mod common;
+
+use std::ffi::CString;
+use std::ptr::null;
+
+use common::c_api::{callbacks, get, vr};
+use trackvehicle::description::instantiation_token;
+use trackvehicle::exports::*;
+use trackvehicle::track_vehicle::TrackVehicle;
+use trackvehicle_fmi2::c_api::bindings::{
+    fmi2CallbackFunctions, fmi2Component, fmi2Status_fmi2OK as OK,
+};
+
+/// An instance with the named Real parameters set before initialisation; None where
+/// fmi2ExitInitializationMode refuses them.
+fn with(cb: &fmi2CallbackFunctions, set: &[(&str, f64)]) -> Option<fmi2Component> {
+    let name = CString::new("geometry").unwrap();
+    let token = CString::new(instantiation_token(&TrackVehicle::default())).unwrap();
+    // SAFETY: valid strings, callbacks that outlive the instance, one value per reference.
+    unsafe {
+        let c = fmi2Instantiate(name.as_ptr(), 1, token.as_ptr(), null(), cb, 0, 0);
+        assert!(!c.is_null());
+        for (n, x) in set {
+            assert_eq!(fmi2SetReal(c, &vr(n), 1, x), OK, "{n}");
+        }
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(c), OK);
+        if fmi2ExitInitializationMode(c) != OK {
+            fmi2FreeInstance(c);
+            return None;
+        }
+        Some(c)
+    }
+}
+
+/// Contact forces every millisecond for `ms` milliseconds, stepping `per_ms` steps per
+/// millisecond.
+fn forces(c: fmi2Component, ms: usize, per_ms: usize) -> Vec<[f64; 2]> {
+    let h = 1e-3 / per_ms as f64;
+    let mut out = Vec::new();
+    let mut t = 0.0;
+    for n in 0..ms * per_ms {
+        // SAFETY: a live instance.
+        assert_eq!(unsafe { fmi2DoStep(c, t, h, 1) }, OK);
+        t = (n + 1) as f64 * h;
+        if (n + 1) % per_ms == 0 {
+            out.push([get(c, "contact1.F"), get(c, "contact2.F")]);
+        }
+    }
+    out
+}
+
+const JOINT: [(&str, f64); 3] = [
+    ("geometry.joint.x", 8.0),
+    ("geometry.joint.angle", 0.01),
+    ("geometry.joint.half_length", 0.5),
+];
+
+/// The issue's check: a dipped joint (2 alpha = 10 mrad, 0.5 m ramps) passed at 30 m/s,
+/// stepped at 1 ms, equals the same stepped at 10 us to 0.1 % of the peak dynamic force at every
+/// millisecond; measured 1e-11 of it (the FMU steps through each ramp's ends exactly).
+#[test]
+fn a_dipped_joint_at_1_ms_equals_10_us() {
+    let cb = callbacks();
+    let coarse = with(&cb, &JOINT).expect("valid");
+    let fine = with(&cb, &JOINT).expect("valid");
+    let flat = with(&cb, &[]).expect("valid");
+    let static_force = [get(flat, "contact1.F"), get(flat, "contact2.F")];
+    let a = forces(coarse, 500, 1);
+    let b = forces(fine, 500, 100);
+    let peak = a
+        .iter()
+        .flat_map(|f| {
+            [
+                (f[0] - static_force[0]).abs(),
+                (f[1] - static_force[1]).abs(),
+            ]
+        })
+        .fold(0.0, f64::max);
+    let worst = a
+        .iter()
+        .zip(&b)
+        .flat_map(|(x, y)| [(x[0] - y[0]).abs(), (x[1] - y[1]).abs()])
+        .fold(0.0, f64::max);
+    println!("peak dynamic force {peak:.1} N; 1 ms against 10 us: {worst:.3e} N");
+    assert!(peak > 1e4, "the joint is passed: {peak}");
+    assert!(worst <= 1e-3 * peak, "{worst} of {peak}");
+    // SAFETY: live instances, freed once.
+    unsafe {
+        fmi2FreeInstance(coarse);
+        fmi2FreeInstance(fine);
+        fmi2FreeInstance(flat);
+    }
+}
+
+/// The built-in geometry and the irregularity inputs add (the model is linear): a dip built
+/// in plus a held irregularity under wheel 1 gives the sum of the two runs less the flat one,
+/// to 1e-9 of the dynamic force.
+#[test]
+fn the_geometry_adds_to_the_inputs() {
+    let cb = callbacks();
+    let dip = [
+        ("geometry.dip.x", 6.0),
+        ("geometry.dip.length", 1.0),
+        ("geometry.dip.depth", 1e-3),
+    ];
+    let both = with(&cb, &dip).expect("valid");
+    let geometry = with(&cb, &dip).expect("valid");
+    let input = with(&cb, &[]).expect("valid");
+    let flat = with(&cb, &[]).expect("valid");
+    let r = 2e-4;
+    for c in [both, input] {
+        // SAFETY: a live instance, one value.
+        assert_eq!(unsafe { fmi2SetReal(c, &vr("irregularity1.r"), 1, &r) }, OK);
+    }
+    let runs = [both, geometry, input, flat].map(|c| forces(c, 400, 1));
+    let mut worst = 0.0f64;
+    let mut swing = 0.0f64;
+    for (((b, g), i), f) in runs[0].iter().zip(&runs[1]).zip(&runs[2]).zip(&runs[3]) {
+        for w in 0..2 {
+            worst = worst.max((b[w] - (g[w] + i[w] - f[w])).abs());
+            swing = swing.max((g[w] - f[w]).abs());
+        }
+    }
+    println!("superposition: {worst:.3e} N of a {swing:.1} N swing");
+    assert!(swing > 1e3 && worst < 1e-9 * swing, "{worst} of {swing}");
+    for c in [both, geometry, input, flat] {
+        // SAFETY: live instances, freed once.
+        unsafe { fmi2FreeInstance(c) };
+    }
+}
+
+/// A geometry that cannot be built is refused at fmi2ExitInitializationMode.
+#[test]
+fn an_invalid_geometry_is_refused() {
+    let cb = callbacks();
+    for set in [
+        [("geometry.dip.depth", 1e-3), ("geometry.dip.length", -1.0)],
+        [("geometry.joint.angle", 0.5), ("geometry.joint.x", 3.0)],
+        [
+            ("geometry.sine.amplitude", 1e-3),
+            ("geometry.sine.end", 0.0),
+        ],
+    ] {
+        assert!(with(&cb, &set).is_none(), "{set:?} accepted");
+    }
+}
+
+/// A wheel lifting off over a deep, short dip keeps the documented warning and flag: the
+/// step that first sees a negative contact force returns fmi2Warning and contact1.lost reads
+/// true then.
+#[test]
+fn contact_loss_over_the_geometry_is_flagged() {
+    use trackvehicle::variables::{lookup, ScalarType};
+    use trackvehicle_fmi2::c_api::bindings::fmi2Status_fmi2Warning as WARNING;
+    let cb = callbacks();
+    let c = with(
+        &cb,
+        &[
+            ("geometry.dip.x", 6.0),
+            ("geometry.dip.length", 0.3),
+            ("geometry.dip.depth", 4e-3),
+        ],
+    )
+    .expect("valid");
+    let Some((ScalarType::Boolean, lost)) = lookup("contact1.lost") else {
+        panic!("contact1.lost is a Boolean")
+    };
+    let mut warned_and_lost = false;
+    for n in 0..300 {
+        // SAFETY: a live instance; one value reference and room for its value.
+        let (status, flag) = unsafe {
+            let status = fmi2DoStep(c, n as f64 * 1e-3, 1e-3, 1);
+            let mut flag = 0;
+            assert_eq!(fmi2GetBoolean(c, &lost, 1, &mut flag), OK);
+            (status, flag)
+        };
+        assert!(status == OK || status == WARNING, "step {n}: {status}");
+        if status == WARNING {
+            assert_eq!(flag, 1, "the warning's step has contact1.lost");
+            assert!(get(c, "contact1.F") < 0.0);
+            warned_and_lost = true;
+            break;
+        }
+    }
+    assert!(
+        warned_and_lost,
+        "the wheel lifts off over a 4 mm x 0.3 m dip at 30 m/s"
+    );
+    // SAFETY: a live instance, freed once.
+    unsafe { fmi2FreeInstance(c) };
+}
