@@ -517,3 +517,119 @@ fn modes_of_a_bogie_coach() {
         assert!(v.get(key).is_some(), "{key}");
     }
 }
+
+/// `simulate --geometry FILE` (issue 11's interface): a measured profile of a dipped joint (its
+/// three samples) gives the contact forces of the same joint built into the model
+/// (geometry.rs), to 1e-9 of their swing; a bogie coach runs over it too; a train of several
+/// coaches, which has no forced response yet, is refused saying so.
+#[test]
+fn simulate_runs_the_wheels_over_a_measured_profile() {
+    use trackvehicle::model::forced::stepper::Inputs;
+    use trackvehicle::model::forced::{ForcedResponse, Input};
+    use trackvehicle::model::geometry::{Profile, WheelPath};
+    let joint = 8.0;
+    let profile = temp(
+        "joint.csv",
+        &format!(
+            "x,r\n{},0\n{joint},0.0025\n{},0\n",
+            joint - 0.5,
+            joint + 0.5
+        ),
+    );
+    let out = temp("joint-out.csv", "");
+    let status = bin()
+        .args(["simulate", "--t-end", "0.4", "--dt", "0.001", "--csv"])
+        .arg(&out)
+        .arg("--geometry")
+        .arg(&profile)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let text = std::fs::read_to_string(&out).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let col = header.iter().position(|h| *h == "contact1.F").unwrap();
+    let cli: Vec<f64> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(col).unwrap().parse().unwrap())
+        .collect();
+    let p = Params::default();
+    let free = FreeResponse::new(&p, &InitialOffsets::default()).unwrap();
+    let forced = ForcedResponse::new(&p, 0.0, false).unwrap();
+    let path = WheelPath {
+        profile: Profile::dipped_joint("joint", joint, 0.01, 0.5).unwrap(),
+        wheel_x: p.oriented_lengths().to_vec(),
+        input: vec![Input::Irregularity1.index(), Input::Irregularity2.index()],
+        v: p.v,
+    };
+    let none: Inputs = Inputs::default();
+    let mut s = forced.model.quiet();
+    let static_force = free.outputs(&free.state_at(0.0)).0[Channel::Contact1F.index()];
+    let (mut worst, mut swing) = (0.0f64, 0.0f64);
+    for (n, got) in cli.iter().enumerate() {
+        let t = n as f64 * 1e-3;
+        if n > 0 {
+            path.step(&forced.model, &mut s, &none, t - 1e-3, 1e-3)
+                .unwrap();
+        }
+        let u = path.inputs_at(&none, t);
+        let f = static_force + forced.model.output(&s, &u, Channel::Contact1F.index());
+        worst = worst.max((got - f).abs());
+        swing = swing.max((f - static_force).abs());
+    }
+    assert_eq!(cli.len(), 401);
+    assert!(swing > 1e4 && worst < 1e-9 * swing, "{worst} of {swing}");
+    let coach = temp("coach-out.csv", "");
+    let ok = bin()
+        .args([
+            "simulate",
+            "--config",
+            &shipped("coach"),
+            "--t-end",
+            "0.05",
+            "--dt",
+            "0.001",
+        ])
+        .arg("--csv")
+        .arg(&coach)
+        .arg("--geometry")
+        .arg(&profile)
+        .status()
+        .unwrap();
+    assert!(ok.success());
+    let refused = bin()
+        .args([
+            "simulate",
+            "--config",
+            &shipped("train4"),
+            "--t-end",
+            "0.01",
+            "--dt",
+            "0.001",
+        ])
+        .arg("--csv")
+        .arg(&coach)
+        .arg("--geometry")
+        .arg(&profile)
+        .output()
+        .unwrap();
+    let message = String::from_utf8_lossy(&refused.stderr);
+    assert!(!refused.status.success());
+    assert!(
+        message.contains("--geometry needs the forced response"),
+        "{message}"
+    );
+    let bad = temp("bad.csv", "x,r\n0,0\n0,1e-3\n");
+    let refused = bin()
+        .args(["simulate", "--t-end", "0.01", "--dt", "0.001", "--csv"])
+        .arg(&coach)
+        .arg("--geometry")
+        .arg(&bad)
+        .output()
+        .unwrap();
+    let message = String::from_utf8_lossy(&refused.stderr);
+    assert!(
+        message.contains("line 3") && message.contains("greater"),
+        "{message}"
+    );
+}

@@ -29,7 +29,9 @@ use trackvehicle::model::config::TrainConfig;
 use trackvehicle::model::diagnosis::explain;
 use trackvehicle::model::forced::exact::ExactModel;
 use trackvehicle::model::forced::realization::PROBE;
-use trackvehicle::model::forced::{ForcedResponse, Input};
+use trackvehicle::model::forced::stepper::{ForcedModel, ForcedState, Inputs};
+use trackvehicle::model::forced::{ForcedResponse, Input, INPUTS};
+use trackvehicle::model::geometry::{Profile, WheelPath};
 use trackvehicle::model::spectrum::SearchRegion;
 use trackvehicle::model::train::Train;
 use trackvehicle::model::{
@@ -86,6 +88,12 @@ enum Command {
         /// CSV file of the free response.
         #[arg(long, value_name = "OUT")]
         csv: String,
+        /// A measured track profile under the wheels: CSV with the header `x,r` (metres, r
+        /// positive for a dip, x the track coordinate of contactN.x, linear between samples,
+        /// zero outside; docs/track.md). The forced response is stepped through every sample
+        /// a wheel crosses and added to the free one.
+        #[arg(long, value_name = "FILE")]
+        geometry: Option<String>,
     },
     /// The exact frequency response from an input to an output (and with --model the stepped
     /// model's), log-spaced, as CSV.
@@ -560,12 +568,49 @@ fn modes_text(p: &Params, spectrum: &Spectrum, statics: &StaticSolution) -> Stri
     s
 }
 
+/// The forced response driven by a measured profile (`simulate --geometry`): its model and
+/// state, the wheels' path over the profile, and the model's output row of each CSV column.
+struct Driven<'a> {
+    model: &'a ForcedModel,
+    state: ForcedState,
+    path: WheelPath,
+    rows: Vec<Option<usize>>,
+}
+
+impl Driven<'_> {
+    /// The profile of `--geometry FILE`.
+    fn profile(path: &str) -> Result<Profile, Failure> {
+        Profile::from_csv(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))
+    }
+
+    /// Steps from t to t + h through every sample a wheel crosses.
+    fn step(&mut self, t: f64, h: f64) -> Result<(), Failure> {
+        let none = Inputs::zeros(self.model.inputs());
+        self.path
+            .step(self.model, &mut self.state, &none, t, h)
+            .or_else(|e| fail(e.to_string()))
+    }
+
+    /// Adds the forced part at t to the columns `out`.
+    fn add_into(&self, t: f64, out: &mut [f64]) {
+        let inputs = self.path.inputs_at(&Inputs::zeros(self.model.inputs()), t);
+        let mut y = vec![0.0; self.model.outputs()];
+        self.model.outputs_into(&self.state, &inputs, &mut y);
+        for (o, row) in out.iter_mut().zip(&self.rows) {
+            if let Some(r) = row {
+                *o += y[*r];
+            }
+        }
+    }
+}
+
 fn simulate(
     arg: &ParamsArg,
     t_end: f64,
     dt: f64,
     initial: Option<&str>,
     out_path: &str,
+    geometry: Option<&str>,
 ) -> Result<(), Failure> {
     let steps = (t_end / dt).round();
     if steps > 1e8 {
@@ -576,7 +621,7 @@ fn simulate(
     if let Some(path) = arg.config.as_deref() {
         let c = configuration(Some(path))?;
         if c.wagon_params(&Params::default()).is_err() {
-            return simulate_train(arg, &c, steps as u64, dt, initial, out_path);
+            return simulate_train(arg, &c, steps as u64, dt, initial, out_path, geometry);
         }
     }
     let p = params(arg)?;
@@ -587,6 +632,33 @@ fn simulate(
         None => InitialOffsets::default(),
     };
     let response = FreeResponse::new(&p, &initial).or_else(|e| fail(explain(&p, e).to_string()))?;
+    let forced = match geometry {
+        Some(_) => Some(
+            ForcedResponse::new(&p, 0.0, response.spectrum.is_unstable())
+                .or_else(|e| fail(format!("--geometry needs the forced response: {e}")))?,
+        ),
+        None => None,
+    };
+    let mut driven = match (geometry, &forced) {
+        (Some(file), Some(f)) => {
+            let path = WheelPath {
+                profile: Driven::profile(file)?,
+                wheel_x: p.oriented_lengths().to_vec(),
+                input: vec![Input::Irregularity1.index(), Input::Irregularity2.index()],
+                v: p.v,
+            };
+            let start = path.inputs_at(&Inputs::zeros(INPUTS), 0.0);
+            let mut u = [0.0; INPUTS];
+            u.copy_from_slice(&start.u);
+            Some(Driven {
+                model: &f.model,
+                state: f.release_from_static_bowl(&InitialOffsets::default(), u),
+                path,
+                rows: Channel::ALL.iter().map(|c| Some(c.index())).collect(),
+            })
+        }
+        _ => None,
+    };
     let file = std::fs::File::create(out_path)
         .or_else(|e| fail(format!("cannot create {out_path}: {e}")))?;
     let mut w = std::io::BufWriter::new(file);
@@ -600,9 +672,15 @@ fn simulate(
     let mut state = response.state_at(0.0);
     for n in 0..=(steps as u64) {
         if n > 0 {
+            if let Some(d) = driven.as_mut() {
+                d.step(state.time(), dt)?;
+            }
             state.step(dt).or_else(|e| fail(e.to_string()))?;
         }
-        let o = response.outputs(&state);
+        let mut o = response.outputs(&state);
+        if let Some(d) = &driven {
+            d.add_into(state.time(), &mut o.0);
+        }
         let mut line = format!("{}", state.time());
         for v in o.0 {
             line.push(',');
@@ -625,8 +703,10 @@ fn simulate_train(
     dt: f64,
     initial: Option<&str>,
     out_path: &str,
+    geometry: Option<&str>,
 ) -> Result<(), Failure> {
-    use trackvehicle::model::train::TrainResponse;
+    use trackvehicle::model::forced::continuum::FitSettings;
+    use trackvehicle::model::train::{TrainForced, TrainInput, TrainResponse};
     let p = track_params(arg)?;
     let train = Train::new(c);
     let n = train.dofs.len();
@@ -655,6 +735,50 @@ fn simulate_train(
     }
     let response = TrainResponse::new(&train, &p, &offsets).or_else(|e| fail(e.to_string()))?;
     let channels = train.channels();
+    let forced = match geometry {
+        Some(_) if train.inputs().is_empty() || c.vehicles.len() > 1 => {
+            return fail(format!(
+                "--geometry needs the forced response, which {} (a train of several vehicles) \
+                 does not have yet (docs/vehicles.md, \"The forced response of any vehicle\")",
+                c.name
+            ))
+        }
+        Some(_) => Some(
+            TrainForced::new(&train, &p, false, &FitSettings::default())
+                .or_else(|e| fail(format!("--geometry needs the forced response: {e}")))?,
+        ),
+        None => None,
+    };
+    let mut driven = match (geometry, &forced) {
+        (Some(file), Some(f)) => {
+            let input = (0..train.wheels.len())
+                .map(|wheel| {
+                    let i = TrainInput::Irregularity { wheel };
+                    f.inputs
+                        .iter()
+                        .position(|x| *x == i)
+                        .expect("every wheel's input")
+                })
+                .collect();
+            let path = WheelPath {
+                profile: Driven::profile(file)?,
+                wheel_x: train.wheel_x.clone(),
+                input,
+                v: p.v,
+            };
+            let start = path.inputs_at(&Inputs::zeros(f.inputs.len()), 0.0);
+            Some(Driven {
+                model: &f.model,
+                state: f.release(&start.u),
+                path,
+                rows: channels
+                    .iter()
+                    .map(|c| f.channels.iter().position(|x| *x == c.0))
+                    .collect(),
+            })
+        }
+        _ => None,
+    };
     let file = std::fs::File::create(out_path)
         .or_else(|e| fail(format!("cannot create {out_path}: {e}")))?;
     let mut w = std::io::BufWriter::new(file);
@@ -667,9 +791,15 @@ fn simulate_train(
     let mut out = vec![0.0; channels.len()];
     for k in 0..=steps {
         if k > 0 {
+            if let Some(d) = driven.as_mut() {
+                d.step(state.time(), dt)?;
+            }
             state.step(dt).or_else(|e| fail(e.to_string()))?;
         }
         response.outputs_into(&state, &mut out);
+        if let Some(d) = &driven {
+            d.add_into(state.time(), &mut out);
+        }
         let mut line = format!("{}", state.time());
         for v in &out {
             line.push_str(&format!(",{v:e}"));
@@ -884,7 +1014,15 @@ fn run(command: Command) -> Result<(), Failure> {
             dt,
             initial,
             csv,
-        } => simulate(&params, t_end, dt, initial.as_deref(), &csv),
+            geometry,
+        } => simulate(
+            &params,
+            t_end,
+            dt,
+            initial.as_deref(),
+            &csv,
+            geometry.as_deref(),
+        ),
         Command::Frf {
             params,
             input,
