@@ -16,6 +16,7 @@
 //! docs/fmu.md).
 
 use crate::model::forced::Input;
+use crate::model::geometry::PARAMETERS as G;
 use crate::model::{
     Channel, FreeResponse, InitialOffsets, ModalState, Outputs, Params, RailRow, Spectrum,
 };
@@ -246,6 +247,29 @@ macro_rules! param {
                 set: |$s: &mut Setup, x: f64| $field = x,
             },
             group: Some($group),
+            initial: NONE,
+            step: NONE,
+        }
+    };
+}
+
+/// The row of `geometry::PARAMETERS[k]` (the table TrackVehicle.fmu shares with the exported
+/// vehicles).
+macro_rules! geometry {
+    ($k:literal) => {
+        Variable {
+            name: G[$k].name,
+            description: G[$k].description,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            ty: ScalarType::Real,
+            unit: Some(G[$k].unit),
+            display_unit: G[$k].display_unit,
+            access: Access::Setup {
+                get: |s: &Setup| (G[$k].get)(&s.geometry),
+                set: |s: &mut Setup, x: f64| (G[$k].set)(&mut s.geometry, x),
+            },
+            group: Some(GEOMETRY),
             initial: NONE,
             step: NONE,
         }
@@ -901,86 +925,16 @@ pub const LATE_PARAMETERS: [Variable; 11] = [
         "band the forced response's transfers are held to (1 % of abs(H) or 0.1 % of its largest, from 0.1 Hz), 500 to 2000 Hz: 2000 for the contact forces of short defects, at about ten times the start-up and 50 instead of 28 modes with the defaults (docs/forced.md)",
         |s| s.forced_band
     ),
-    param!(
-        "geometry.dip.x",
-        "m",
-        None,
-        GEOMETRY,
-        "start of a cosine dip r = depth (1 - cos(2 pi (x - geometry.dip.x) / length)) / 2 in the track coordinate of contact1.x (x = wheel position + v t), -1e6 to 1e6 m (docs/track.md)",
-        |s| s.geometry.dip_x
-    ),
-    param!(
-        "geometry.dip.length",
-        "m",
-        None,
-        GEOMETRY,
-        "length of the cosine dip, > 0",
-        |s| s.geometry.dip_length
-    ),
-    param!(
-        "geometry.dip.depth",
-        "m",
-        Some("mm"),
-        GEOMETRY,
-        "depth of the cosine dip (positive down, like irregularity1.r), within +-0.1 m; 0: no dip",
-        |s| s.geometry.dip_depth
-    ),
-    param!(
-        "geometry.joint.x",
-        "m",
-        None,
-        GEOMETRY,
-        "position of a dipped joint (two straight ramps meeting at the joint) in the track coordinate of contact1.x, -1e6 to 1e6 m",
-        |s| s.geometry.joint_x
-    ),
-    param!(
-        "geometry.joint.angle",
-        "rad",
-        None,
-        GEOMETRY,
-        "total dip angle 2 alpha of the dipped joint (each ramp's slope alpha), 0 to 0.1 rad; 0: no joint",
-        |s| s.geometry.joint_angle
-    ),
-    param!(
-        "geometry.joint.half_length",
-        "m",
-        None,
-        GEOMETRY,
-        "length of each ramp of the dipped joint, > 0 (depth at the joint: angle x half_length / 2)",
-        |s| s.geometry.joint_half_length
-    ),
-    param!(
-        "geometry.sine.start",
-        "m",
-        None,
-        GEOMETRY,
-        "start of a sinusoid r = amplitude sin(2 pi (x - start) / wavelength), track coordinate of contact1.x, -1e6 to 1e6 m",
-        |s| s.geometry.sine_start
-    ),
-    param!(
-        "geometry.sine.end",
-        "m",
-        None,
-        GEOMETRY,
-        "end of the sinusoid (after its start, at most 1e5 wavelengths)",
-        |s| s.geometry.sine_end
-    ),
-    param!(
-        "geometry.sine.wavelength",
-        "m",
-        None,
-        GEOMETRY,
-        "wavelength of the sinusoid, > 0",
-        |s| s.geometry.sine_wavelength
-    ),
-    param!(
-        "geometry.sine.amplitude",
-        "m",
-        Some("mm"),
-        GEOMETRY,
-        "amplitude of the sinusoid, within +-0.1 m; 0: no sinusoid",
-        |s| s.geometry.sine_amplitude
-    ),
+    geometry!(0),
+    geometry!(1),
+    geometry!(2),
+    geometry!(3),
+    geometry!(4),
+    geometry!(5),
+    geometry!(6),
+    geometry!(7),
+    geometry!(8),
+    geometry!(9),
 ];
 
 /// Number of Real variables.

@@ -194,3 +194,94 @@ fn contact_loss_over_the_geometry_is_flagged() {
     // SAFETY: a live instance, freed once.
     unsafe { fmi2FreeInstance(c) };
 }
+
+/// The exported vehicles' FMUs (crates/configured) carry the same `geometry.*` parameters: the
+/// bogie coach over a dipped joint at 30 m/s, every contact force at 1 ms steps equal to 10 us
+/// steps to 0.1 % of the peak dynamic force (measured 2.5e-6 N of a 153.7 kN peak); a train of several
+/// coaches, without a forced response, has no such parameters.
+#[test]
+fn an_exported_coach_passes_a_dipped_joint_whatever_the_step() {
+    use trackvehicle::configured::ConfiguredVehicle;
+    use trackvehicle::fmu::{FmiState, FmuModel, LogSink, Value};
+    struct Quiet;
+    impl LogSink for Quiet {
+        fn is_on(&self, _category: usize) -> bool {
+            false
+        }
+        fn log(&self, _warning: bool, _category: usize, _message: &str) {}
+    }
+    let shipped = |name: &str| {
+        std::fs::read_to_string(format!(
+            "{}/configs/{name}.json",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+        .expect("shipped")
+    };
+    let coach = shipped("coach");
+    let instance = |set: &[(&str, f64)]| {
+        let mut m = ConfiguredVehicle::from_text(&coach).expect("valid");
+        for (name, x) in set {
+            let row = m
+                .table()
+                .rows()
+                .iter()
+                .find(|v| v.name == *name)
+                .unwrap_or_else(|| panic!("{name}"))
+                .access;
+            m.set(&row, Value::Real(*x));
+        }
+        m.exit_initialization(&Quiet).expect("initialised");
+        m
+    };
+    let forces = |m: &mut ConfiguredVehicle, per_ms: usize| -> Vec<f64> {
+        let rows: Vec<_> = (1..=4)
+            .map(|j| {
+                m.table()
+                    .rows()
+                    .iter()
+                    .find(|v| v.name == format!("contact{j}.F"))
+                    .expect("a contact force")
+                    .access
+            })
+            .collect();
+        let mut out = Vec::new();
+        for n in 0..900 * per_ms {
+            m.do_step(1e-3 / per_ms as f64, &Quiet).expect("a step");
+            if (n + 1) % per_ms == 0 {
+                let mut y = vec![0.0; 4];
+                m.get_real(FmiState::StepComplete, &rows, &mut y)
+                    .expect("read");
+                out.extend(y);
+            }
+        }
+        out
+    };
+    // The coach's front wheel is at x = 10.75 m at t = 0: the joint 2 m ahead of it.
+    let joint = [
+        ("geometry.joint.x", 12.75),
+        ("geometry.joint.angle", 0.01),
+        ("geometry.joint.half_length", 0.5),
+    ];
+    let static_force = forces(&mut instance(&[]), 1);
+    let coarse = forces(&mut instance(&joint), 1);
+    let fine = forces(&mut instance(&joint), 100);
+    let peak = coarse
+        .iter()
+        .zip(&static_force)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    let worst = coarse
+        .iter()
+        .zip(&fine)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    println!("coach: peak dynamic force {peak:.1} N; 1 ms against 10 us: {worst:.3e} N");
+    assert!(peak > 1e4, "every wheel passes the joint: {peak}");
+    assert!(worst <= 1e-3 * peak, "{worst} of {peak}");
+    let train = ConfiguredVehicle::from_text(&shipped("train4")).expect("valid");
+    assert!(!train
+        .table()
+        .rows()
+        .iter()
+        .any(|v| v.name.starts_with("geometry.")));
+}

@@ -42,6 +42,7 @@ use trackvehicle_fmi2::fmu::{
 use trackvehicle_model::config::{NamedField, TrainConfig};
 use trackvehicle_model::forced::continuum::FitSettings;
 use trackvehicle_model::forced::stepper::{ForcedState, Inputs};
+use trackvehicle_model::geometry::{self, Features, WheelPath};
 use trackvehicle_model::response::RawModalState;
 use trackvehicle_model::train::{
     Train, TrainChannel, TrainForced, TrainInput, TrainResponse, TrainState,
@@ -74,6 +75,8 @@ pub enum Access {
     Lost(usize),
     /// Input `i` of [`Definition::inputs`].
     Input(usize),
+    /// The built-in track geometry's parameter `geometry::PARAMETERS[i]` (single vehicles).
+    Geometry(usize),
 }
 
 /// What one configuration defines: its structure, its default values and its table. Interned:
@@ -251,6 +254,20 @@ fn rows(
                 Access::Initial(i + order as usize * n),
                 EVERY_PARAMETER,
             ));
+        }
+    }
+    // The built-in track geometry where there is a forced response to carry it.
+    if !inputs.is_empty() {
+        for (i, g) in geometry::PARAMETERS.iter().enumerate() {
+            let mut row = parameter(
+                g.name.to_string(),
+                g.unit,
+                g.description.to_string(),
+                Access::Geometry(i),
+                EVERY_PARAMETER,
+            );
+            row.display_unit = g.display_unit;
+            rows.push(row);
         }
     }
     let every = Dependencies {
@@ -462,6 +479,7 @@ struct Setup {
     config: TrainConfig,
     params: Params,
     offsets: Vec<f64>,
+    geometry: Features,
 }
 
 /// What a setup solves to: the free response and, for a configuration with inputs, the
@@ -469,6 +487,19 @@ struct Setup {
 pub struct Models {
     pub response: TrainResponse,
     pub forced: Result<TrainForced, String>,
+    /// The wheels over the built-in track geometry, if any (geometry.rs).
+    pub path: Option<WheelPath>,
+}
+
+impl Models {
+    /// The inputs the model sees at time t: the master's plus the built-in geometry under
+    /// each wheel.
+    fn effective(&self, inputs: &Inputs<Vec<f64>>, t: f64) -> Inputs<Vec<f64>> {
+        match &self.path {
+            Some(path) => path.inputs_at(inputs, t),
+            None => inputs.clone(),
+        }
+    }
 }
 
 /// A setup solved (shared with the definition's cache).
@@ -530,6 +561,7 @@ impl ConfiguredVehicle {
                 config: def.config.clone(),
                 params: Params::default(),
                 offsets: vec![0.0; 2 * def.train.dofs.len()],
+                geometry: Features::default(),
             },
             solved: None,
             failed: None,
@@ -641,6 +673,7 @@ impl ConfiguredVehicle {
                 )));
             }
         }
+        let profile = s.geometry.profile().map_err(model_error)?;
         let train = Train::new(&s.config);
         if train.wheels != self.def.train.wheels {
             return Err(FmuError::Model(format!(
@@ -678,6 +711,26 @@ impl ConfiguredVehicle {
             Some(w) if stable => Err(ModelError::UnstableRealization { w }.to_string()),
             _ => Ok(f),
         });
+        let path = match &forced {
+            _ if profile.is_flat() => None,
+            Ok(f) => Some(WheelPath {
+                profile,
+                wheel_x: train.wheel_x.clone(),
+                input: (0..train.wheels.len())
+                    .map(|wheel| {
+                        let i = TrainInput::Irregularity { wheel };
+                        f.inputs.iter().position(|x| *x == i).unwrap_or(0)
+                    })
+                    .collect(),
+                v: s.params.v,
+            }),
+            Err(why) => {
+                return Err(model_error(ModelError::ForcedUnavailable {
+                    option: "the track geometry (geometry.*)",
+                    why: why.clone(),
+                }))
+            }
+        };
         let mut out = vec![0.0; self.def.channels.len()];
         response.outputs_into(&response.state_at(0.0), &mut out);
         if let Some(c) = out.iter().position(|x| !x.is_finite()) {
@@ -687,7 +740,11 @@ impl ConfiguredVehicle {
                 self.def.channels[c].1
             )));
         }
-        Ok(Models { response, forced })
+        Ok(Models {
+            response,
+            forced,
+            path,
+        })
     }
 
     /// Every channel at the current time (at t = 0 before initialisation ends): the free
@@ -703,12 +760,14 @@ impl ConfiguredVehicle {
             }
             if let Ok(f) = &models.forced {
                 let mut y = vec![0.0; f.model.outputs()];
+                let time = self.state.as_ref().map_or(0.0, |s| s.time());
+                let inputs = models.effective(&self.inputs, time);
                 match (&self.state, &self.drive) {
-                    (Some(_), Some(d)) if !d.is_quiet(&self.inputs) => {
-                        f.model.outputs_into(d, &self.inputs, &mut y)
+                    (Some(_), Some(d)) if !d.is_quiet(&inputs) => {
+                        f.model.outputs_into(d, &inputs, &mut y)
                     }
                     // Before the release: the state at rest with the inputs present.
-                    (None, _) => f.model.at_rest_into(&self.inputs, &mut y),
+                    (None, _) => f.model.at_rest_into(&inputs, &mut y),
                     _ => {}
                 }
                 for (o, yo) in self.outputs.iter_mut().zip(&y) {
@@ -727,17 +786,21 @@ impl ConfiguredVehicle {
     }
 }
 
-/// The forced state at the release with the inputs `inputs` there from the start: the
-/// physical state at rest (the rail in its static bowl, the vehicle in equilibrium, since the
-/// free response carries the offsets), so an irregularity present at t = 0 is no impulse.
-fn release_drive(f: &TrainForced, inputs: &Inputs<Vec<f64>>) -> ForcedState {
-    f.release(&inputs.u)
+/// The forced state at the release with the inputs `inputs` there from the start (and the
+/// built-in geometry under the wheels at t = 0): the physical state at rest (the rail in its
+/// static bowl, the vehicle in equilibrium, since the free response carries the offsets), so
+/// an irregularity present at t = 0 is no impulse.
+fn release_drive(models: &Models, f: &TrainForced, inputs: &Inputs<Vec<f64>>) -> ForcedState {
+    f.release(&models.effective(inputs, 0.0).u)
 }
 
 /// Whether a row is a Real parameter (the track's, v, g, a number of the configuration, an
 /// initial offset).
 fn is_parameter(a: &Access) -> bool {
-    matches!(a, Access::Track(_) | Access::Field(_) | Access::Initial(_))
+    matches!(
+        a,
+        Access::Track(_) | Access::Field(_) | Access::Initial(_) | Access::Geometry(_)
+    )
 }
 
 impl ConfiguredVehicle {
@@ -756,6 +819,7 @@ impl ConfiguredVehicle {
             Access::Track(k) => self.setup.params.value(k).0,
             Access::Field(i) => self.def.fields[i].field.get(&self.setup.config),
             Access::Initial(i) => self.setup.offsets[i],
+            Access::Geometry(i) => (geometry::PARAMETERS[i].get)(&self.setup.geometry),
             _ => 0.0,
         };
         let seed: Vec<(Access, f64, f64)> = knowns
@@ -907,7 +971,7 @@ impl FmuModel for ConfiguredVehicle {
             .forced
             .as_ref()
             .ok()
-            .map(|f| release_drive(f, &self.inputs));
+            .map(|f| release_drive(solved, f, &self.inputs));
         let spectrum = &solved.response.spectrum;
         let growing: Vec<String> = spectrum
             .modes
@@ -972,7 +1036,15 @@ impl FmuModel for ConfiguredVehicle {
         // step that cannot be completed leaves the state as it was.
         state.check_step(h).map_err(step_failed)?;
         let inputs = &mut self.inputs;
+        let t = state.time();
         match (&solved.models.forced, self.drive.as_mut()) {
+            // Through every breakpoint a wheel crosses, exactly (atomic: the forced state is
+            // unchanged if a stretch fails).
+            (Ok(f), Some(d)) if solved.models.path.as_ref().is_some_and(|p| p.active(t, h)) => {
+                let path = solved.models.path.as_ref().expect("active");
+                path.step(&f.model, d, inputs, t, h).map_err(step_failed)?;
+                inputs.advance(h);
+            }
             (Ok(f), Some(d)) if !d.is_quiet(inputs) => {
                 f.model.check_step(d, inputs, h).map_err(step_failed)?;
                 f.model.step(d, inputs, h);
@@ -1003,6 +1075,7 @@ impl FmuModel for ConfiguredVehicle {
                 Access::Track(k) => self.setup.params.value(k).0,
                 Access::Field(i) => self.def.fields[i].field.get(&self.setup.config),
                 Access::Initial(i) => self.setup.offsets[i],
+                Access::Geometry(i) => (geometry::PARAMETERS[i].get)(&self.setup.geometry),
                 Access::VCritical => self.solve()?.models.response.spectrum.critical_velocity,
                 Access::Channel(c) => self.current_outputs()?[c],
                 Access::Input(i) => self.inputs.u[i],
@@ -1083,6 +1156,7 @@ impl FmuModel for ConfiguredVehicle {
             Access::Track(k) => self.setup.params = self.setup.params.with_value(k, x),
             Access::Field(i) => self.def.fields[i].field.set(&mut self.setup.config, x),
             Access::Initial(i) => self.setup.offsets[i] = x,
+            Access::Geometry(i) => (geometry::PARAMETERS[i].set)(&mut self.setup.geometry, x),
             // Before the release it changes the release (built with it at
             // fmi2ExitInitializationMode); after, it acts from the state's time on.
             Access::Input(i) => self.inputs.u[i] = x,
@@ -1152,17 +1226,20 @@ impl FmuModel for ConfiguredVehicle {
         let drive = match (forced, &self.drive) {
             (Some(_), Some(d)) if self.state.is_some() => Some(d),
             (Some(f), _) => {
-                release = release_drive(f, &self.inputs);
+                release = release_drive(models, f, &self.inputs);
                 Some(&release)
             }
             _ => None,
         };
+        // (With the built-in geometry under a wheel: its value and rate now, its curvature
+        // not, as TrackVehicle.fmu.)
+        let inputs = models.effective(&self.inputs, state.time());
         for ((o, row), order) in out.iter_mut().zip(rows).zip(orders) {
             *o = match row {
                 Access::Channel(c) => {
                     let n = *order as u32;
                     let forced_part = match (forced, drive) {
-                        (Some(f), Some(d)) => f.model.output_derivative(d, &self.inputs, *c, n),
+                        (Some(f), Some(d)) => f.model.output_derivative(d, &inputs, *c, n),
                         _ => 0.0,
                     };
                     response.output_derivative(state, *c, n) + forced_part
@@ -1486,6 +1563,7 @@ mod tests {
                     Access::Field(i) => c.fields()[i].field.get(&c),
                     Access::Track(k) => Params::default().value(k).0,
                     Access::Initial(_) => 0.0,
+                    Access::Geometry(i) => (geometry::PARAMETERS[i].get)(&Features::default()),
                     _ => unreachable!("parameters only"),
                 };
                 assert_eq!(x[0], expected, "{name}: {}", v.name);

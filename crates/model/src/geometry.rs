@@ -464,6 +464,102 @@ impl Features {
     }
 }
 
+/// One parameter of [`Features`] as the FMUs describe it (TrackVehicle.fmu and the exported
+/// vehicles share this table).
+#[derive(Debug, Clone, Copy)]
+pub struct FeatureParameter {
+    pub name: &'static str,
+    pub unit: &'static str,
+    pub display_unit: Option<&'static str>,
+    pub description: &'static str,
+    pub get: fn(&Features) -> f64,
+    pub set: fn(&mut Features, f64),
+}
+
+/// The `geometry.*` parameters, in table order.
+pub const PARAMETERS: [FeatureParameter; 10] = [
+    FeatureParameter {
+        name: "geometry.dip.x",
+        unit: "m",
+        display_unit: None,
+        description: "start of a cosine dip r = depth (1 - cos(2 pi (x - geometry.dip.x) / length)) / 2 in the track coordinate of contact1.x (x = wheel position + v t), -1e6 to 1e6 m (docs/track.md)",
+        get: |f| f.dip_x,
+        set: |f, x| f.dip_x = x,
+    },
+    FeatureParameter {
+        name: "geometry.dip.length",
+        unit: "m",
+        display_unit: None,
+        description: "length of the cosine dip, > 0",
+        get: |f| f.dip_length,
+        set: |f, x| f.dip_length = x,
+    },
+    FeatureParameter {
+        name: "geometry.dip.depth",
+        unit: "m",
+        display_unit: Some("mm"),
+        description: "depth of the cosine dip (positive down, like irregularity1.r), within +-0.1 m; 0: no dip",
+        get: |f| f.dip_depth,
+        set: |f, x| f.dip_depth = x,
+    },
+    FeatureParameter {
+        name: "geometry.joint.x",
+        unit: "m",
+        display_unit: None,
+        description: "position of a dipped joint (two straight ramps meeting at the joint) in the track coordinate of contact1.x, -1e6 to 1e6 m",
+        get: |f| f.joint_x,
+        set: |f, x| f.joint_x = x,
+    },
+    FeatureParameter {
+        name: "geometry.joint.angle",
+        unit: "rad",
+        display_unit: None,
+        description: "total dip angle 2 alpha of the dipped joint (each ramp's slope alpha), 0 to 0.1 rad; 0: no joint",
+        get: |f| f.joint_angle,
+        set: |f, x| f.joint_angle = x,
+    },
+    FeatureParameter {
+        name: "geometry.joint.half_length",
+        unit: "m",
+        display_unit: None,
+        description: "length of each ramp of the dipped joint, > 0 (depth at the joint: angle x half_length / 2)",
+        get: |f| f.joint_half_length,
+        set: |f, x| f.joint_half_length = x,
+    },
+    FeatureParameter {
+        name: "geometry.sine.start",
+        unit: "m",
+        display_unit: None,
+        description: "start of a sinusoid r = amplitude sin(2 pi (x - start) / wavelength), track coordinate of contact1.x, -1e6 to 1e6 m",
+        get: |f| f.sine_start,
+        set: |f, x| f.sine_start = x,
+    },
+    FeatureParameter {
+        name: "geometry.sine.end",
+        unit: "m",
+        display_unit: None,
+        description: "end of the sinusoid (after its start, at most 1e5 wavelengths)",
+        get: |f| f.sine_end,
+        set: |f, x| f.sine_end = x,
+    },
+    FeatureParameter {
+        name: "geometry.sine.wavelength",
+        unit: "m",
+        display_unit: None,
+        description: "wavelength of the sinusoid, > 0",
+        get: |f| f.sine_wavelength,
+        set: |f, x| f.sine_wavelength = x,
+    },
+    FeatureParameter {
+        name: "geometry.sine.amplitude",
+        unit: "m",
+        display_unit: Some("mm"),
+        description: "amplitude of the sinusoid, within +-0.1 m; 0: no sinusoid",
+        get: |f| f.sine_amplitude,
+        set: |f, x| f.sine_amplitude = x,
+    },
+];
+
 /// What the wheels see of a profile: each wheel at x_j(t) = X_j + v t (the `contactN.x`
 /// output's frame), its irregularity an input of the forced response.
 #[derive(Debug, Clone, PartialEq)]
