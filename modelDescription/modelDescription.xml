@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackVehicle" guid="{1beb3ca2-dd15-8c1a-361f-3370092f1a02}" description="Railway track-vehicle in-plane dynamics in closed form: an infinite Euler-Bernoulli beam on a damped Winkler foundation carrying a two-axle vehicle at constant speed (z positive down, SI units)" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackVehicle" guid="{aec455df-279c-bd4f-521b-2adbd0cf6851}" description="Railway track-vehicle in-plane dynamics in closed form: an infinite Euler-Bernoulli beam on a damped Winkler foundation carrying a two-axle vehicle at constant speed (z positive down, SI units)" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackVehicle" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -384,7 +384,7 @@
     <ScalarVariable name="geometry.dip.x" valueReference="97" description="start of a cosine dip r = depth (1 - cos(2 pi (x - geometry.dip.x) / length)) / 2 in the track coordinate of contact1.x (x = wheel position + v t), -1e6 to 1e6 m (docs/track.md)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="20"/>
     </ScalarVariable>
-    <ScalarVariable name="geometry.dip.length" valueReference="98" description="length of the cosine dip, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="geometry.dip.length" valueReference="98" description="length of the cosine dip, 1e-3 to 1e3 m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="geometry.dip.depth" valueReference="99" description="depth of the cosine dip (positive down, like irregularity1.r), within +-0.1 m; 0: no dip" causality="parameter" variability="fixed" initial="exact">
@@ -396,16 +396,16 @@
     <ScalarVariable name="geometry.joint.angle" valueReference="101" description="total dip angle 2 alpha of the dipped joint (each ramp's slope alpha), 0 to 0.1 rad; 0: no joint" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" start="0"/>
     </ScalarVariable>
-    <ScalarVariable name="geometry.joint.half_length" valueReference="102" description="length of each ramp of the dipped joint, &gt; 0 (depth at the joint: angle x half_length / 2)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="geometry.joint.half_length" valueReference="102" description="length of each ramp of the dipped joint, 1e-3 to 1e3 m (depth at the joint: angle x half_length / 2)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="geometry.sine.start" valueReference="103" description="start of a sinusoid r = amplitude sin(2 pi (x - start) / wavelength), track coordinate of contact1.x, -1e6 to 1e6 m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="20"/>
     </ScalarVariable>
-    <ScalarVariable name="geometry.sine.end" valueReference="104" description="end of the sinusoid (after its start, at most 1e5 wavelengths)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="geometry.sine.end" valueReference="104" description="end of the sinusoid, -1e6 to 1e6 m (after its start, at most 1e5 wavelengths)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="120"/>
     </ScalarVariable>
-    <ScalarVariable name="geometry.sine.wavelength" valueReference="105" description="wavelength of the sinusoid, &gt; 0" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="geometry.sine.wavelength" valueReference="105" description="wavelength of the sinusoid, 1e-3 to 1e4 m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="geometry.sine.amplitude" valueReference="106" description="amplitude of the sinusoid, within +-0.1 m; 0: no sinusoid" causality="parameter" variability="fixed" initial="exact">
@@ -422,6 +422,9 @@
     </ScalarVariable>
     <ScalarVariable name="contact2.lost" valueReference="2" description="the trailing wheel's contact force is negative (see contact1.lost)" causality="output" variability="discrete" initial="calculated">
       <Boolean/>
+    </ScalarVariable>
+    <ScalarVariable name="geometry.file" valueReference="0" description="a measured track profile under the wheels: CSV with the header x,r (metres, r positive for a dip, x the track coordinate of contact1.x, linear between samples, zero outside), an absolute path or one relative to the FMU's resources folder (then to the working directory); empty: none (docs/track.md)" causality="parameter" variability="fixed" initial="exact">
+      <String start=""/>
     </ScalarVariable>
   </ModelVariables>
   <ModelStructure>
@@ -499,23 +502,23 @@
       <Unknown index="74" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
       <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
       <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
-      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 93 98 99 100 101 102 103 104 105 106 107 109"/>
+      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 93 98 99 100 101 102 103 104 105 106 107 109 112"/>
       <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
       <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
-      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 94 98 99 100 101 102 103 104 105 106 107 109"/>
+      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 94 98 99 100 101 102 103 104 105 106 107 109 112"/>
       <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
       <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
       <Unknown index="83" dependencies="7"/>
       <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
-      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 109"/>
+      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 109 112"/>
       <Unknown index="86" dependencies="8"/>
       <Unknown index="87" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
-      <Unknown index="88" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 109"/>
+      <Unknown index="88" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 109 112"/>
       <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 109"/>
       <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 32 109"/>
       <Unknown index="108" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="110" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 109"/>
-      <Unknown index="111" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 109"/>
+      <Unknown index="110" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 109 112"/>
+      <Unknown index="111" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 109 112"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -5,6 +5,8 @@
 //! initialisation mode; a failure is kept and reported by every later read. The outputs are
 //! formed once per step, when first read.
 
+use std::path::{Path, PathBuf};
+
 use crate::fmu::{
     DocsInfo, FmiState, FmuError, FmuModel, LogSink, ModelInfo, Status, Table, Value, LOG_WARNING,
 };
@@ -12,7 +14,7 @@ use crate::model::forced::continuum::FitSettings;
 use crate::model::forced::realization::{OUTPUTS, PROBE};
 use crate::model::forced::stepper::{ForcedState, Inputs};
 use crate::model::forced::{ForcedResponse, Input, INPUTS};
-use crate::model::geometry::WheelPath;
+use crate::model::geometry::{Profile, WheelPath};
 use crate::model::{
     FreeResponse, InitialOffsets, ModalState, ModelError, Outputs, RailRow, RawModalState,
     VehicleSelection,
@@ -49,9 +51,9 @@ impl Solved {
         response: FreeResponse,
         modal: ModalState,
         forced: Result<Box<ForcedResponse>, String>,
+        profile: Profile,
     ) -> Solved {
         let drive = forced.as_ref().ok().map(|f| f.model.quiet());
-        let profile = setup.geometry.profile().unwrap_or_default();
         let path = (!profile.is_flat()).then(|| WheelPath {
             profile,
             wheel_x: setup.params.oriented_lengths().to_vec(),
@@ -59,8 +61,8 @@ impl Solved {
             v: setup.params.v,
         });
         Solved {
-            setup,
             probe: response.rail_row(setup.probe_xi),
+            setup,
             response,
             modal,
             forced,
@@ -153,8 +155,9 @@ impl Solved {
 
 /// Validates the setup, solves the spectrum, fits the free response and forms the forced
 /// response (a failure of the latter only disables the inputs).
-fn solve(setup: &Setup) -> Result<Solved, ModelError> {
+fn solve(setup: &Setup, resources: Option<&Path>) -> Result<Solved, ModelError> {
     setup.validate()?;
+    let profile = geometry_profile(setup, resources)?;
     // The physical release: the paper's free response without offsets (the static state),
     // the offsets carried by the forced response from the rail at rest in its bowl.
     let paper_offsets = if setup.rail_static {
@@ -200,7 +203,7 @@ fn solve(setup: &Setup) -> Result<Solved, ModelError> {
             });
         }
     }
-    if !setup.geometry.is_flat() {
+    if !profile.is_flat() {
         if let Err(why) = &forced {
             return Err(ModelError::ForcedUnavailable {
                 option: "the track geometry (geometry.*)",
@@ -208,9 +211,35 @@ fn solve(setup: &Setup) -> Result<Solved, ModelError> {
             });
         }
     }
-    let mut solved = Solved::new(*setup, response, modal, forced);
+    let mut solved = Solved::new(setup.clone(), response, modal, forced, profile);
     solved.start_drive(&Inputs::default());
     Ok(solved)
+}
+
+/// The built-in features plus the measured profile of geometry.file, if any: an absolute path,
+/// else the FMU's resources folder's file of that name if there is one, else the path from the
+/// working directory.
+fn geometry_profile(setup: &Setup, resources: Option<&Path>) -> Result<Profile, ModelError> {
+    let features = setup.geometry.profile()?;
+    let name = setup.geometry_file.trim();
+    if name.is_empty() {
+        return Ok(features);
+    }
+    let given = Path::new(name);
+    let path = match resources {
+        Some(dir) if given.is_relative() && dir.join(given).is_file() => dir.join(given),
+        _ => given.to_path_buf(),
+    };
+    let invalid = |reason: String| ModelError::InvalidGeometry {
+        reason: format!("geometry.file = \"{name}\" ({}): {reason}", path.display()),
+    };
+    let text = std::fs::read_to_string(&path).map_err(|e| invalid(e.to_string()))?;
+    let measured = Profile::from_csv(&text).map_err(|e| invalid(e.what))?;
+    Ok(if features.is_flat() {
+        measured
+    } else {
+        Profile::sum(&[features, measured])
+    })
 }
 
 /// TrackVehicle's part of an FMU state.
@@ -228,6 +257,9 @@ pub struct Saved {
 /// The FMU's model: what the glue of `crates/fmi2/src/c_api` instantiates.
 pub struct TrackVehicle {
     setup: Setup,
+    /// The FMU's resources folder (fmuResourceLocation), where a relative geometry.file is
+    /// looked for first.
+    resources: Option<PathBuf>,
     /// The inputs and their rates at the state's time: their one owner (the forced state holds
     /// amplitudes only; a step along the rates advances them).
     inputs: Inputs,
@@ -249,7 +281,7 @@ impl TrackVehicle {
         let fresh = self.solved.as_ref().is_some_and(|s| s.setup == self.setup);
         if !fresh {
             self.solved = None;
-            let solved = solve(&self.setup).map_err(|e| {
+            let solved = solve(&self.setup, self.resources.as_deref()).map_err(|e| {
                 let message = format!("the model cannot be initialised: {e}");
                 self.unsolvable = Some(message.clone());
                 FmuError::Model(message)
@@ -329,7 +361,7 @@ impl TrackVehicle {
                 Access::Sensor => view.sensor_value(),
                 Access::Input(i) => u[i.index()],
                 Access::RailStatic => f64::from(u8::from(view.setup.rail_static)),
-                Access::Lost(_) => f64::NAN,
+                Access::Lost(_) | Access::GeometryFile => f64::NAN,
             };
         }
         Ok(())
@@ -389,6 +421,7 @@ impl Default for TrackVehicle {
     fn default() -> TrackVehicle {
         TrackVehicle {
             setup: Setup::default(),
+            resources: None,
             inputs: Inputs::default(),
             solved: None,
             unsolvable: None,
@@ -431,12 +464,18 @@ impl FmuModel for TrackVehicle {
     }
 
     /// Needs nothing from the resources: one definition, the start values.
-    fn instantiate(_resources: Option<&std::path::Path>) -> Result<TrackVehicle, FmuError> {
-        Ok(TrackVehicle::default())
+    fn instantiate(resources: Option<&std::path::Path>) -> Result<TrackVehicle, FmuError> {
+        Ok(TrackVehicle {
+            resources: resources.map(Path::to_path_buf),
+            ..TrackVehicle::default()
+        })
     }
 
     fn reset(&self) -> TrackVehicle {
-        TrackVehicle::default()
+        TrackVehicle {
+            resources: self.resources.clone(),
+            ..TrackVehicle::default()
+        }
     }
 
     fn exit_initialization(&mut self, log: &dyn LogSink) -> Result<Status, FmuError> {
@@ -636,8 +675,28 @@ impl FmuModel for TrackVehicle {
             (Access::RailStatic, Value::Boolean(b)) => self.setup.rail_static = b,
             (Access::Setup { set, .. }, Value::Real(x)) => set(&mut self.setup, x),
             (Access::Input(i), Value::Real(x)) => self.set_input(i.index(), x, false),
+            (Access::GeometryFile, Value::String(s)) => self.setup.geometry_file = s,
             _ => {}
         }
+    }
+
+    fn get_string(
+        &mut self,
+        _state: FmiState,
+        rows: &[Access],
+        out: &mut [String],
+    ) -> Result<(), FmuError> {
+        for (o, a) in out.iter_mut().zip(rows) {
+            *o = match a {
+                Access::GeometryFile => self.setup.geometry_file.clone(),
+                _ => {
+                    return Err(FmuError::Model(
+                        "a row was read as a String it is not".into(),
+                    ))
+                }
+            };
+        }
+        Ok(())
     }
 
     /// First derivatives only: an input is linear over the step, u(t) = u + u' (t - t_set);
@@ -751,7 +810,7 @@ impl FmuModel for TrackVehicle {
             Some(raw) => {
                 let fresh = match &self.solved {
                     Some(s) if s.setup == self.setup => None,
-                    _ => Some(solve(&self.setup).map_err(model_error)?),
+                    _ => Some(solve(&self.setup, self.resources.as_deref()).map_err(model_error)?),
                 };
                 let source = fresh
                     .as_ref()
@@ -780,7 +839,18 @@ impl FmuModel for TrackVehicle {
                     Some(s) => s,
                     None => self.solved.take().expect("reused"),
                 };
-                let mut solved = Solved::new(self.setup, source.response, modal, source.forced);
+                let profile = source
+                    .path
+                    .as_ref()
+                    .map(|p| p.profile.clone())
+                    .unwrap_or_default();
+                let mut solved = Solved::new(
+                    self.setup.clone(),
+                    source.response,
+                    modal,
+                    source.forced,
+                    profile,
+                );
                 if let Some(d) = solved.drive.as_mut() {
                     for (k, z) in saved.forced.iter().enumerate() {
                         d.set_zeta(k, num_complex::Complex64::new(z[0], z[1]));
@@ -932,6 +1002,7 @@ impl TrackVehicle {
     fn release_outputs(&self, setup: Setup, unknowns: &[Access]) -> Result<Vec<f64>, FmuError> {
         let mut m = TrackVehicle {
             setup,
+            resources: self.resources.clone(),
             inputs: self.inputs,
             solved: None,
             unsolvable: None,
@@ -969,7 +1040,7 @@ impl TrackVehicle {
             return Ok(vec![0.0; unknowns.len()]);
         }
         let along = |t: f64| {
-            let mut s = self.setup;
+            let mut s = self.setup.clone();
             for &(get, set, d) in &seed {
                 set(&mut s, get(&self.setup) + t * d);
             }

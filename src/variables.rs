@@ -25,7 +25,7 @@ pub use crate::fmu::{Causality, ScalarType, Unit};
 use crate::fmu::{Dependencies, Group, Table, Variability};
 
 /// What a parameter's setting belongs to.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, PartialEq)]
 pub struct Setup {
     /// The paper's parameter vector and g.
     pub params: Params,
@@ -43,6 +43,9 @@ pub struct Setup {
     pub forced_band: f64,
     /// The built-in track geometry under the wheels (docs/track.md).
     pub geometry: crate::model::geometry::Features,
+    /// A measured profile's CSV file (`geometry.file`; empty: none): an absolute path, or one
+    /// relative to the FMU's resources folder (then to the working directory).
+    pub geometry_file: String,
 }
 
 impl Default for Setup {
@@ -55,6 +58,7 @@ impl Default for Setup {
             rail_static: false,
             forced_band: 500.0,
             geometry: Default::default(),
+            geometry_file: String::new(),
         }
     }
 }
@@ -108,6 +112,8 @@ pub enum Access {
     RailStatic,
     /// contact_i.lost: the contact force of wheel i is negative.
     Lost(usize),
+    /// The String parameter geometry.file.
+    GeometryFile,
 }
 
 /// The parameter groups outputs depend on (ModelStructure): the paper's parameter vector and
@@ -915,6 +921,21 @@ pub const INTEGERS: [Variable; 1] = [Variable {
     step: NONE,
 }];
 
+/// The String variables.
+pub const STRINGS: [Variable; 1] = [Variable {
+    name: "geometry.file",
+    description: "a measured track profile under the wheels: CSV with the header x,r (metres, r positive for a dip, x the track coordinate of contact1.x, linear between samples, zero outside), an absolute path or one relative to the FMU's resources folder (then to the working directory); empty: none (docs/track.md)",
+    causality: Causality::Parameter,
+    variability: Variability::Fixed,
+    ty: ScalarType::String,
+    unit: None,
+    display_unit: None,
+    access: Access::GeometryFile,
+    group: Some(GEOMETRY),
+    initial: NONE,
+    step: NONE,
+}];
+
 /// Parameters added after the inputs, so that earlier value references stay.
 pub const LATE_PARAMETERS: [Variable; 11] = [
     param!(
@@ -956,6 +977,7 @@ pub fn table() -> &'static Table<Access> {
                 .chain(LATE_PARAMETERS.iter())
                 .chain(INTEGERS.iter())
                 .chain(BOOLEANS.iter())
+                .chain(STRINGS.iter())
                 .copied()
                 .collect(),
         )

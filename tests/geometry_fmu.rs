@@ -285,3 +285,79 @@ fn an_exported_coach_passes_a_dipped_joint_whatever_the_step() {
         .iter()
         .any(|v| v.name.starts_with("geometry.")));
 }
+
+/// `geometry.file` (issue 11's interface), a String parameter: fmi2SetString and fmi2GetString
+/// round-trip it; a measured profile of a dipped joint's three samples gives the contact
+/// forces of the same joint built in (`geometry.joint.*`) to 1e-9 of their swing; a relative
+/// name is found in the FMU's resources folder; a missing or malformed file is refused at
+/// fmi2ExitInitializationMode naming the parameter and the file.
+#[test]
+fn a_measured_profile_from_geometry_file() {
+    use trackvehicle::variables::{lookup, ScalarType};
+    let Some((ScalarType::String, file_vr)) = lookup("geometry.file") else {
+        panic!("geometry.file is a String")
+    };
+    let dir = std::env::temp_dir().join(format!("trackvehicle-geometry-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let profile = dir.join("joint.csv");
+    std::fs::write(&profile, "x,r\n7.5,0\n8,0.0025\n8.5,0\n").unwrap();
+    let cb = callbacks();
+    let token = CString::new(instantiation_token(&TrackVehicle::default())).unwrap();
+    let instance = |resources: Option<&std::path::Path>, file: &str| -> (fmi2Component, bool) {
+        let name = CString::new("geometry-file").unwrap();
+        let location = resources.map(|d| CString::new(format!("file://{}", d.display())).unwrap());
+        let file = CString::new(file).unwrap();
+        // SAFETY: valid strings, callbacks that outlive the instance, one value per reference.
+        unsafe {
+            let c = fmi2Instantiate(
+                name.as_ptr(),
+                1,
+                token.as_ptr(),
+                location.as_ref().map_or(null(), |l| l.as_ptr()),
+                &cb,
+                0,
+                0,
+            );
+            assert!(!c.is_null());
+            assert_eq!(fmi2SetString(c, &file_vr, 1, &file.as_ptr()), OK);
+            assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+            assert_eq!(fmi2EnterInitializationMode(c), OK);
+            let mut back = null();
+            assert_eq!(fmi2GetString(c, &file_vr, 1, &mut back), OK);
+            assert_eq!(std::ffi::CStr::from_ptr(back), file.as_c_str());
+            let ok = fmi2ExitInitializationMode(c) == OK;
+            (c, ok)
+        }
+    };
+    let (measured, ok) = instance(None, &profile.display().to_string());
+    assert!(ok);
+    let (in_resources, ok) = instance(Some(&dir), "joint.csv");
+    assert!(ok);
+    let built_in = with(&cb, &JOINT).expect("valid");
+    let flat = with(&cb, &[]).expect("valid");
+    let runs = [measured, in_resources, built_in, flat].map(|c| forces(c, 500, 1));
+    let swing = runs[2]
+        .iter()
+        .zip(&runs[3])
+        .flat_map(|(a, b)| [(a[0] - b[0]).abs(), (a[1] - b[1]).abs()])
+        .fold(0.0, f64::max);
+    for run in &runs[..2] {
+        let worst = run
+            .iter()
+            .zip(&runs[2])
+            .flat_map(|(a, b)| [(a[0] - b[0]).abs(), (a[1] - b[1]).abs()])
+            .fold(0.0, f64::max);
+        assert!(swing > 1e4 && worst < 1e-9 * swing, "{worst} of {swing}");
+    }
+    std::fs::write(dir.join("bad.csv"), "x,r\n0,0\n0,1e-3\n").unwrap();
+    for file in ["missing.csv", "bad.csv"] {
+        let (c, ok) = instance(Some(&dir), file);
+        assert!(!ok, "{file} accepted");
+        // SAFETY: a live instance, freed once.
+        unsafe { fmi2FreeInstance(c) };
+    }
+    for c in [measured, in_resources, built_in, flat] {
+        // SAFETY: live instances, freed once.
+        unsafe { fmi2FreeInstance(c) };
+    }
+}

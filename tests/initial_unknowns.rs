@@ -46,6 +46,7 @@ fn unknowns<M: FmuModel>(m: &mut M) -> Vec<f64> {
                     m.get_boolean(INIT, &rows, &mut x).expect("readable");
                     f64::from(u8::from(x[0]))
                 }
+                ScalarType::String => unreachable!("no String output or calculated parameter"),
             }
         })
         .collect()
@@ -53,7 +54,8 @@ fn unknowns<M: FmuModel>(m: &mut M) -> Vec<f64> {
 
 /// The known's start value changed a little: Reals by 1e-3 relative (1e-3 absolute from 0),
 /// inputs by a small physical amount, Integers by one (down from above 1: the last of a list
-/// of kinds stays valid), Booleans toggled.
+/// of kinds stays valid), Booleans toggled, Strings (a profile file) to a profile of 0.1 mm
+/// under every wheel at the release.
 fn perturbed<M: FmuModel>(m: &mut M, known: &Variable<M::Access>) -> Value {
     let rows = [known.access];
     match known.ty {
@@ -72,6 +74,14 @@ fn perturbed<M: FmuModel>(m: &mut M, known: &Variable<M::Access>) -> Value {
             let mut x = [false];
             m.get_boolean(INIT, &rows, &mut x).expect("readable");
             Value::Boolean(!x[0])
+        }
+        ScalarType::String => {
+            let path = std::env::temp_dir().join(format!(
+                "trackvehicle-initial-unknowns-{}.csv",
+                std::process::id()
+            ));
+            std::fs::write(&path, "x,r\n-50,0\n-49,1e-4\n49,1e-4\n50,0\n").expect("a temp file");
+            Value::String(path.display().to_string())
         }
     }
 }
@@ -408,7 +418,7 @@ fn generic<M: FmuModel>(choice: &[(&str, Value)]) -> M {
     for v in m.table().rows() {
         let chosen = choice.iter().find(|(n, _)| *n == v.name);
         if let Some((_, value)) = chosen {
-            m.set(&v.access, *value);
+            m.set(&v.access, value.clone());
             continue;
         }
         if matches!(v.causality, Causality::Parameter | Causality::Input)

@@ -173,3 +173,22 @@ def test_paper_reference_case_is_reproduced_through_the_fmu(fmu_dir, reference_c
     for k in range(4):
         assert abs(first[k] - reference_case["initial_state"][k]) <= RTOL * abs(
             reference_case["initial_state"][k])
+
+
+def test_a_measured_profile_set_as_a_string_start_value_equals_the_built_in_joint(fmu_dir,
+                                                                                  tmp_path):
+    """fmpy sets `geometry.file` (a String parameter) from start_values: a dipped joint's three
+    samples as a CSV give the contact forces of the same joint built in (`geometry.joint.*`),
+    within 1e-9 of the force swing the joint causes."""
+    csv = tmp_path / "joint.csv"
+    csv.write_text("x,r\n7.5,0\n8,0.0025\n8.5,0\n")
+    joint = {"geometry.joint.x": 8.0, "geometry.joint.angle": 0.01,
+             "geometry.joint.half_length": 0.5}
+    runs = [simulate_fmu(str(fmu_dir), start_values=values, stop_time=0.5, step_size=1e-3,
+                         output_interval=1e-3, output=["contact1.F", "contact2.F"])
+            for values in ({"geometry.file": str(csv)}, joint, {})]
+    measured, built_in, flat = ([np.asarray(r[n]) for n in ("contact1.F", "contact2.F")]
+                                for r in runs)
+    swing = max(np.max(np.abs(b - f)) for b, f in zip(built_in, flat))
+    worst = max(np.max(np.abs(m - b)) for m, b in zip(measured, built_in))
+    assert swing > 1e4 and worst < 1e-9 * swing, (worst, swing)

@@ -198,15 +198,17 @@ def test_unknown_value_references_are_refused(isolated, md):
     last = max(v.valueReference for v in md.modelVariables if v.type == "Real")
     result = run(isolated, f"""
 real, integer, string = (c_double * 1)(), (c_int * 1)(), (c_char_p * 1)()
+text = (c_char_p * 1)(b"profile.csv")
 cases = [("getReal 999", "fmi2GetReal", 999, real),
          ("getReal last + 1", "fmi2GetReal", {last + 1}, real),
          ("setReal 999", "fmi2SetReal", 999, real),
          ("getInteger 1", "fmi2GetInteger", 1, integer),
          ("getBoolean 3", "fmi2GetBoolean", 3, integer),
-         ("getString 0", "fmi2GetString", 0, string),
+         ("getString 1", "fmi2GetString", 1, string),
          ("setInteger 7", "fmi2SetInteger", 7, integer),
          ("setBoolean 3", "fmi2SetBoolean", 3, integer),
-         ("setString 0", "fmi2SetString", 0, string)]
+         ("setString 1", "fmi2SetString", 1, text),
+         ("setString null", "fmi2SetString", 0, string)]
 for label, name, vr, buf in cases:
     s = fresh()
     record(label, s.call(name, (c_uint * 1)(vr), 1, buf), s.log)
@@ -217,10 +219,11 @@ for label, name, vr, buf in cases:
         "setReal 999": ["unknown", "value reference 999"],
         "getInteger 1": ["unknown", "value reference 1"],
         "getBoolean 3": ["fmi2GetBoolean", "unknown value reference 3"],
-        "getString 0": ["fmi2GetString", "unknown value reference 0", "no String"],
+        "getString 1": ["fmi2GetString", "unknown value reference 1", "0 to 0"],
         "setInteger 7": ["fmi2SetInteger", "unknown value reference 7"],
         "setBoolean 3": ["fmi2SetBoolean", "unknown value reference 3"],
-        "setString 0": ["fmi2SetString", "unknown value reference 0"],
+        "setString 1": ["fmi2SetString", "unknown value reference 1"],
+        "setString null": ["fmi2SetString", "value[0] is a null pointer"],
     })
 
 

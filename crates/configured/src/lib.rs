@@ -1119,11 +1119,12 @@ impl FmuModel for ConfiguredVehicle {
     }
 
     /// The documented ranges: the track's, v's and g's (TrackVehicle's), each number's of the
-    /// configuration's rules, the offsets' limits.
+    /// configuration's rules, the offsets' limits, the geometry's.
     fn range(&self, row: &Access) -> Option<(f64, f64)> {
         match *row {
             Access::Track(k) => Some(Params::ranges()[k]),
             Access::Field(i) => self.def.fields[i].range,
+            Access::Geometry(i) => Some(geometry::PARAMETERS[i].range),
             Access::Initial(i) => {
                 let limit = if i < self.def.train.dofs.len() {
                     OFFSET_LIMIT

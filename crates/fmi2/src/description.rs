@@ -157,6 +157,8 @@ struct ScalarVariable {
     integer: Option<IntegerXml>,
     #[serde(rename = "Boolean", skip_serializing_if = "Option::is_none")]
     boolean: Option<BooleanXml>,
+    #[serde(rename = "String", skip_serializing_if = "Option::is_none")]
+    string: Option<StringXml>,
 }
 
 #[derive(Serialize)]
@@ -183,6 +185,12 @@ struct IntegerXml {
 struct BooleanXml {
     #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
     start: Option<bool>,
+}
+
+#[derive(Serialize)]
+struct StringXml {
+    #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
+    start: Option<String>,
 }
 
 #[derive(Serialize)]
@@ -240,6 +248,11 @@ fn start_values<M: FmuModel>(model: &M) -> Vec<Option<Value>> {
                     model.get_boolean(state, &rows, &mut x).ok()?;
                     Some(Value::Boolean(x[0]))
                 }
+                ScalarType::String => {
+                    let mut x = [String::new()];
+                    model.get_string(state, &rows, &mut x).ok()?;
+                    Some(Value::String(std::mem::take(&mut x[0])))
+                }
             }
         })
         .collect()
@@ -273,8 +286,8 @@ fn build<M: FmuModel>(model: &M, guid: String) -> Description {
     let starts = start_values(model);
     let mut scalars = Vec::with_capacity(table.rows().len());
     for (i, v) in table.rows().iter().enumerate() {
-        let start = starts[i];
-        let (mut real, mut integer, mut boolean) = (None, None, None);
+        let start = starts[i].clone();
+        let (mut real, mut integer, mut boolean, mut string) = (None, None, None, None);
         match v.ty {
             ScalarType::Real => {
                 let range = match v.causality {
@@ -308,6 +321,14 @@ fn build<M: FmuModel>(model: &M, guid: String) -> Description {
                     },
                 })
             }
+            ScalarType::String => {
+                string = Some(StringXml {
+                    start: match start {
+                        Some(Value::String(x)) => Some(x),
+                        _ => None,
+                    },
+                })
+            }
         }
         let initial = match v.causality {
             Causality::Parameter => Some("exact"),
@@ -324,6 +345,7 @@ fn build<M: FmuModel>(model: &M, guid: String) -> Description {
             real,
             integer,
             boolean,
+            string,
         });
     }
     let mut outputs = Vec::new();
@@ -479,10 +501,11 @@ pub fn variables_markdown<M: FmuModel>(model: &M) -> String {
             (Some(u), None) => u.to_string(),
             _ => String::new(),
         };
-        let start = match starts[i] {
+        let start = match &starts[i] {
             Some(Value::Real(x)) => format!("{x}"),
             Some(Value::Integer(n)) => format!("{n}"),
             Some(Value::Boolean(b)) => format!("{b}"),
+            Some(Value::String(s)) => format!("\"{s}\""),
             None => String::new(),
         };
         s += &format!(

@@ -76,6 +76,15 @@ fn refuse<T>(what: String) -> Result<T, GeometryError> {
     Err(GeometryError { what })
 }
 
+/// A bound as people write it: 0.1 and 20, but 1e-3 and 1e3.
+fn short(x: f64) -> String {
+    if x != 0.0 && !(1e-2..1e3).contains(&x.abs()) {
+        format!("{x:e}")
+    } else {
+        format!("{x}")
+    }
+}
+
 fn finite(name: &str, x: f64) -> Result<(), GeometryError> {
     if x.is_finite() {
         Ok(())
@@ -409,20 +418,18 @@ impl Features {
         self.dip_depth == 0.0 && self.joint_angle == 0.0 && self.sine_amplitude == 0.0
     }
 
-    /// The sum of the features present (positions within 1e6 m of the origin).
+    /// The sum of the features present, each parameter within its range in [`PARAMETERS`].
     pub fn profile(&self) -> Result<Profile, ModelError> {
         let invalid = |e: GeometryError| ModelError::InvalidGeometry { reason: e.what };
-        for (name, x) in [
-            ("geometry.dip.x", self.dip_x),
-            ("geometry.joint.x", self.joint_x),
-            ("geometry.sine.start", self.sine_start),
-            ("geometry.sine.end", self.sine_end),
-        ] {
-            if !(x.is_finite() && x.abs() <= 1e6) {
+        // Every parameter within its documented range (the table's), used or not.
+        for p in &PARAMETERS {
+            let x = (p.get)(self);
+            let (lo, hi) = p.range;
+            if !(x.is_finite() && (lo..=hi).contains(&x)) {
                 return Err(ModelError::InvalidParameter {
-                    name,
+                    name: p.name,
                     value: x,
-                    allowed: "-1e6 to 1e6 [m]".into(),
+                    allowed: format!("{} to {} [{}]", short(lo), short(hi), p.unit),
                 });
             }
         }
@@ -472,6 +479,9 @@ pub struct FeatureParameter {
     pub unit: &'static str,
     pub display_unit: Option<&'static str>,
     pub description: &'static str,
+    /// The documented range [min, max] (the exported FMUs' `min` and `max`); a depth, angle
+    /// or amplitude of 0 leaves its feature out.
+    pub range: (f64, f64),
     pub get: fn(&Features) -> f64,
     pub set: fn(&mut Features, f64),
 }
@@ -483,6 +493,7 @@ pub const PARAMETERS: [FeatureParameter; 10] = [
         unit: "m",
         display_unit: None,
         description: "start of a cosine dip r = depth (1 - cos(2 pi (x - geometry.dip.x) / length)) / 2 in the track coordinate of contact1.x (x = wheel position + v t), -1e6 to 1e6 m (docs/track.md)",
+        range: (-1e6, 1e6),
         get: |f| f.dip_x,
         set: |f, x| f.dip_x = x,
     },
@@ -490,7 +501,8 @@ pub const PARAMETERS: [FeatureParameter; 10] = [
         name: "geometry.dip.length",
         unit: "m",
         display_unit: None,
-        description: "length of the cosine dip, > 0",
+        description: "length of the cosine dip, 1e-3 to 1e3 m",
+        range: (1e-3, 1e3),
         get: |f| f.dip_length,
         set: |f, x| f.dip_length = x,
     },
@@ -499,6 +511,7 @@ pub const PARAMETERS: [FeatureParameter; 10] = [
         unit: "m",
         display_unit: Some("mm"),
         description: "depth of the cosine dip (positive down, like irregularity1.r), within +-0.1 m; 0: no dip",
+        range: (-R_LIMIT, R_LIMIT),
         get: |f| f.dip_depth,
         set: |f, x| f.dip_depth = x,
     },
@@ -507,6 +520,7 @@ pub const PARAMETERS: [FeatureParameter; 10] = [
         unit: "m",
         display_unit: None,
         description: "position of a dipped joint (two straight ramps meeting at the joint) in the track coordinate of contact1.x, -1e6 to 1e6 m",
+        range: (-1e6, 1e6),
         get: |f| f.joint_x,
         set: |f, x| f.joint_x = x,
     },
@@ -515,6 +529,7 @@ pub const PARAMETERS: [FeatureParameter; 10] = [
         unit: "rad",
         display_unit: None,
         description: "total dip angle 2 alpha of the dipped joint (each ramp's slope alpha), 0 to 0.1 rad; 0: no joint",
+        range: (0.0, 0.1),
         get: |f| f.joint_angle,
         set: |f, x| f.joint_angle = x,
     },
@@ -522,7 +537,8 @@ pub const PARAMETERS: [FeatureParameter; 10] = [
         name: "geometry.joint.half_length",
         unit: "m",
         display_unit: None,
-        description: "length of each ramp of the dipped joint, > 0 (depth at the joint: angle x half_length / 2)",
+        description: "length of each ramp of the dipped joint, 1e-3 to 1e3 m (depth at the joint: angle x half_length / 2)",
+        range: (1e-3, 1e3),
         get: |f| f.joint_half_length,
         set: |f, x| f.joint_half_length = x,
     },
@@ -531,6 +547,7 @@ pub const PARAMETERS: [FeatureParameter; 10] = [
         unit: "m",
         display_unit: None,
         description: "start of a sinusoid r = amplitude sin(2 pi (x - start) / wavelength), track coordinate of contact1.x, -1e6 to 1e6 m",
+        range: (-1e6, 1e6),
         get: |f| f.sine_start,
         set: |f, x| f.sine_start = x,
     },
@@ -538,7 +555,8 @@ pub const PARAMETERS: [FeatureParameter; 10] = [
         name: "geometry.sine.end",
         unit: "m",
         display_unit: None,
-        description: "end of the sinusoid (after its start, at most 1e5 wavelengths)",
+        description: "end of the sinusoid, -1e6 to 1e6 m (after its start, at most 1e5 wavelengths)",
+        range: (-1e6, 1e6),
         get: |f| f.sine_end,
         set: |f, x| f.sine_end = x,
     },
@@ -546,7 +564,8 @@ pub const PARAMETERS: [FeatureParameter; 10] = [
         name: "geometry.sine.wavelength",
         unit: "m",
         display_unit: None,
-        description: "wavelength of the sinusoid, > 0",
+        description: "wavelength of the sinusoid, 1e-3 to 1e4 m",
+        range: (1e-3, 1e4),
         get: |f| f.sine_wavelength,
         set: |f, x| f.sine_wavelength = x,
     },
@@ -555,6 +574,7 @@ pub const PARAMETERS: [FeatureParameter; 10] = [
         unit: "m",
         display_unit: Some("mm"),
         description: "amplitude of the sinusoid, within +-0.1 m; 0: no sinusoid",
+        range: (-R_LIMIT, R_LIMIT),
         get: |f| f.sine_amplitude,
         set: |f, x| f.sine_amplitude = x,
     },
@@ -747,16 +767,22 @@ mod tests {
         };
         let e = f.profile().unwrap_err().to_string();
         assert!(
-            e.contains("geometry.dip.length = -1 m") && e.contains("positive"),
+            e.contains("geometry.dip.length = -1") && e.contains("1e-3 to 1e3 [m]"),
             "{e}"
         );
         f.dip_length = 1.0;
         f.joint_angle = 0.5;
         let e = f.profile().unwrap_err().to_string();
         assert!(
-            e.contains("geometry.joint.angle = 0.5") && e.contains("(0, 0.1]"),
+            e.contains("geometry.joint.angle = 0.5") && e.contains("0 to 0.1 [rad]"),
             "{e}"
         );
+        // Refused by its range even where its feature is absent (depth 0).
+        let absent = Features {
+            dip_length: 0.0,
+            ..Default::default()
+        };
+        assert!(absent.profile().is_err());
         f.joint_angle = 0.0;
         f.sine_amplitude = 1e-3;
         f.sine_end = 0.0;

@@ -239,17 +239,16 @@ pub unsafe fn get_string<M: FmuModel>(
     nvr: usize,
     value: *mut fmi2String,
 ) -> fmi2Status {
-    with_instance::<M>(c, "fmi2GetString", Func::GetValues, |_| {
+    with_instance::<M>(c, "fmi2GetString", Func::GetValues, |inst| {
         // SAFETY: nvr elements each (module docs).
-        let vrs = unsafe { slice(vr, nvr, "vr")? };
-        // SAFETY: as above.
-        unsafe { slice_mut(value, nvr, "value") }?;
-        match vrs.first() {
-            None => Ok(Success::Ok),
-            Some(vr) => Err(Failure(format!(
-                "fmi2GetString: unknown value reference {vr}; this FMU has no String variables"
-            ))),
+        let (vrs, out) = unsafe { (slice(vr, nvr, "vr")?, slice_mut(value, nvr, "value")?) };
+        let outcome = inst.get_string(vrs)?;
+        // The pointers stay valid until the next fmi2GetString of this instance (or its
+        // fmi2FreeInstance): the strings live in the instance.
+        for (o, s) in out.iter_mut().zip(&inst.strings) {
+            *o = s.as_ptr();
         }
+        Ok(outcome)
     })
 }
 
@@ -306,17 +305,28 @@ pub unsafe fn set_string<M: FmuModel>(
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    with_instance::<M>(c, "fmi2SetString", Func::SetOther, |_| {
+    with_instance::<M>(c, "fmi2SetString", Func::SetOther, |inst| {
         // SAFETY: nvr elements each (module docs).
-        let vrs = unsafe { slice(vr, nvr, "vr")? };
-        // SAFETY: as above.
-        unsafe { slice(value, nvr, "value") }?;
-        match vrs.first() {
-            None => Ok(Success::Ok),
-            Some(vr) => Err(Failure(format!(
-                "fmi2SetString: unknown value reference {vr}; this FMU has no settable String variables"
-            ))),
+        let (vrs, values) = unsafe { (slice(vr, nvr, "vr")?, slice(value, nvr, "value")?) };
+        let mut texts = Vec::with_capacity(nvr);
+        for (i, p) in values.iter().enumerate() {
+            if p.is_null() {
+                return Err(Failure(format!(
+                    "fmi2SetString: value[{i}] is a null pointer; allowed is a NUL-terminated UTF-8 string"
+                )));
+            }
+            // SAFETY: a non-null pointer to a NUL-terminated string (FMI 2.0 section 2.1.7).
+            let text = unsafe { std::ffi::CStr::from_ptr(*p) };
+            match text.to_str() {
+                Ok(t) => texts.push(t.to_string()),
+                Err(_) => {
+                    return Err(Failure(format!(
+                        "fmi2SetString: value[{i}] is not UTF-8; allowed is a UTF-8 string"
+                    )))
+                }
+            }
         }
+        inst.set(vrs, |i| Value::String(texts[i].clone()))
     })
 }
 

@@ -152,6 +152,9 @@ pub struct Instance<M: FmuModel> {
     /// The accessors of the last fmi2SetRealInputDerivatives call, kept for the next (no
     /// allocation per step).
     derivative_rows: Vec<M::Access>,
+    /// The values of the last fmi2GetString: the pointers it hands out stay valid until the
+    /// next call (FMI 2.0 section 2.1.7).
+    pub strings: Vec<CString>,
 }
 
 /// A resolved fmi2GetReal request.
@@ -169,6 +172,8 @@ fn function(get: bool, ty: ScalarType) -> &'static str {
         (false, ScalarType::Real) => "fmi2SetReal",
         (false, ScalarType::Integer) => "fmi2SetInteger",
         (false, ScalarType::Boolean) => "fmi2SetBoolean",
+        (true, ScalarType::String) => "fmi2GetString",
+        (false, ScalarType::String) => "fmi2SetString",
     }
 }
 
@@ -249,6 +254,7 @@ impl<M: FmuModel> Instance<M> {
                 rows: Vec::new(),
             },
             derivative_rows: Vec::new(),
+            strings: Vec::new(),
         }
     }
 
@@ -398,6 +404,18 @@ impl<M: FmuModel> Instance<M> {
         Ok(Success::Ok)
     }
 
+    /// fmi2GetString: the values, kept in [`Instance::strings`] (without interior NULs).
+    pub fn get_string(&mut self, vrs: &[u32]) -> Outcome {
+        let rows = resolve(self.table, ScalarType::String, vrs)?;
+        let mut out = vec![String::new(); vrs.len()];
+        self.model.get_string(self.state, &rows, &mut out)?;
+        self.strings = out
+            .into_iter()
+            .map(|s| CString::new(s.replace('\0', "")).unwrap_or_default())
+            .collect();
+        Ok(Success::Ok)
+    }
+
     /// Why `vr` of type `ty` cannot be set to `value` now, if it cannot.
     fn refusal(&self, ty: ScalarType, vr: u32, value: Value) -> Option<String> {
         let table = self.table;
@@ -440,7 +458,7 @@ impl<M: FmuModel> Instance<M> {
                 self.state.name()
             ));
         }
-        if let Value::Real(x) = value {
+        if let Value::Real(x) = &value {
             if !x.is_finite() {
                 return Some(format!(
                     "{} = {x}; allowed is a finite number [{}]",
@@ -563,6 +581,11 @@ impl<M: FmuModel> Instance<M> {
                     self.model.get_boolean(self.state, &rows, &mut x)?;
                     Value::Boolean(x[0])
                 }
+                ScalarType::String => {
+                    let mut x = [String::new()];
+                    self.model.get_string(self.state, &rows, &mut x)?;
+                    Value::String(std::mem::take(&mut x[0]))
+                }
             });
         }
         Ok(values)
@@ -605,7 +628,7 @@ impl<M: FmuModel> Instance<M> {
                 &snap.inputs
             };
             for (v, value) in rows_of(c).zip(values) {
-                self.model.check(&v.access, *value).map_err(|e| {
+                self.model.check(&v.access, value.clone()).map_err(|e| {
                     Failure(format!(
                         "fmi2SetFMUstate: a value of the state is refused ({e})"
                     ))
@@ -613,10 +636,10 @@ impl<M: FmuModel> Instance<M> {
             }
         }
         for (v, value) in rows_of(Causality::Parameter).zip(&snap.parameters) {
-            self.model.set(&v.access, *value);
+            self.model.set(&v.access, value.clone());
         }
         for (v, value) in rows_of(Causality::Input).zip(&snap.inputs) {
-            self.model.set(&v.access, *value);
+            self.model.set(&v.access, value.clone());
         }
         self.model.restore(snap.state, &snap.saved)?;
         self.state = snap.state;

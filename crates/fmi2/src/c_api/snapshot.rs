@@ -110,7 +110,8 @@ fn check_values<A: Copy>(
             }
             (ScalarType::Real, Value::Real(_))
             | (ScalarType::Integer, Value::Integer(_))
-            | (ScalarType::Boolean, Value::Boolean(_)) => {}
+            | (ScalarType::Boolean, Value::Boolean(_))
+            | (ScalarType::String, Value::String(_)) => {}
             _ => {
                 return Err(format!(
                     "{what} {} has the wrong type in the state",

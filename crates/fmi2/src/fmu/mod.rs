@@ -215,6 +215,16 @@ pub trait FmuModel: Sized + Send + 'static {
         no_rows("Boolean", rows.len())
     }
 
+    /// fmi2GetString; a model with String rows implements it.
+    fn get_string(
+        &mut self,
+        _state: FmiState,
+        rows: &[Self::Access],
+        _out: &mut [String],
+    ) -> Result<(), FmuError> {
+        no_rows("String", rows.len())
+    }
+
     /// The documented range [min, max] of a Real parameter, written as its `min` and `max`
     /// attributes in modelDescription.xml (masters show it and check start values against
     /// it). Default: none written.

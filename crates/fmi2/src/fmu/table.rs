@@ -70,16 +70,23 @@ pub enum ScalarType {
     Real,
     Integer,
     Boolean,
+    String,
 }
 
 impl ScalarType {
-    pub const ALL: [ScalarType; 3] = [ScalarType::Real, ScalarType::Integer, ScalarType::Boolean];
+    pub const ALL: [ScalarType; 4] = [
+        ScalarType::Real,
+        ScalarType::Integer,
+        ScalarType::Boolean,
+        ScalarType::String,
+    ];
 
     pub fn as_str(self) -> &'static str {
         match self {
             ScalarType::Real => "Real",
             ScalarType::Integer => "Integer",
             ScalarType::Boolean => "Boolean",
+            ScalarType::String => "String",
         }
     }
 
@@ -89,19 +96,21 @@ impl ScalarType {
 }
 
 /// One value of any scalar type.
-#[derive(Debug, Clone, Copy, PartialEq, serde::Serialize, serde::Deserialize)]
+#[derive(Debug, Clone, PartialEq, serde::Serialize, serde::Deserialize)]
 pub enum Value {
     Real(f64),
     Integer(i32),
     Boolean(bool),
+    String(String),
 }
 
 impl Value {
-    pub fn ty(self) -> ScalarType {
+    pub fn ty(&self) -> ScalarType {
         match self {
             Value::Real(_) => ScalarType::Real,
             Value::Integer(_) => ScalarType::Integer,
             Value::Boolean(_) => ScalarType::Boolean,
+            Value::String(_) => ScalarType::String,
         }
     }
 }
@@ -212,11 +221,11 @@ pub struct Table<A: 'static> {
     /// Value reference of each row.
     vrs: Vec<u32>,
     /// Per type: the row of each value reference.
-    by_vr: [Vec<usize>; 3],
+    by_vr: [Vec<usize>; 4],
     /// Per type: the accessor of each value reference (a dense copy for the get/set hot path).
-    accesses: [Vec<A>; 3],
+    accesses: [Vec<A>; 4],
     /// Per type: whether any variable can be set (asked on every set call).
-    settable: [bool; 3],
+    settable: [bool; 4],
     /// The instantiation token, computed once from the description.
     token: OnceLock<String>,
 }
@@ -225,15 +234,15 @@ impl<A: Copy + 'static> Table<A> {
     /// The table of `rows`, in ScalarVariable order.
     pub fn new(rows: Vec<Variable<A>>) -> Table<A> {
         let mut vrs = Vec::with_capacity(rows.len());
-        let mut by_vr: [Vec<usize>; 3] = Default::default();
-        let mut accesses: [Vec<A>; 3] = Default::default();
+        let mut by_vr: [Vec<usize>; 4] = Default::default();
+        let mut accesses: [Vec<A>; 4] = Default::default();
         for (i, v) in rows.iter().enumerate() {
             let t = v.ty.index();
             vrs.push(by_vr[t].len() as u32);
             by_vr[t].push(i);
             accesses[t].push(v.access);
         }
-        let settable = [0, 1, 2].map(|t| by_vr[t].iter().any(|&i| rows[i].settable()));
+        let settable = [0, 1, 2, 3].map(|t| by_vr[t].iter().any(|&i| rows[i].settable()));
         Table {
             rows,
             vrs,
