@@ -145,6 +145,79 @@ fn forced(c: &mut Criterion) {
     g.finish();
 }
 
+/// Track geometry and wheel defects (docs/track.md): a measured 1 km profile parsed (1 cm
+/// and 25 cm samples, from text: the file's read is the disk's), and a 1 ms step of the
+/// forced response over a flat track, over a dipped joint and with an eighth-order
+/// out-of-roundness on both wheels (every breakpoint a wheel crosses is a sub-step).
+fn geometry(c: &mut Criterion) {
+    use trackvehicle::model::defects::Defect;
+    use trackvehicle::model::forced::stepper::Inputs;
+    use trackvehicle::model::forced::{ForcedResponse, Input};
+    use trackvehicle::model::geometry::{Profile, WheelPath};
+    let mut g = c.benchmark_group("geometry");
+    for dx in [0.01, 0.25] {
+        let n = (1000.0 / dx) as usize;
+        let mut text = String::from("x,r\n");
+        for k in 0..=n {
+            let x = k as f64 * dx;
+            let r = 1e-3 * (0.37 * x).sin() + 3e-4 * (2.9 * x).cos();
+            text.push_str(&format!("{x},{r:e}\n"));
+        }
+        g.bench_function(format!("load a 1 km profile, {} samples", n + 1), |b| {
+            b.iter(|| Profile::from_csv(black_box(&text)).unwrap())
+        });
+    }
+    let p = Params::default();
+    let forced = ForcedResponse::new(&p, 0.0, false).unwrap();
+    let path = |profile: Profile, defect: Option<Defect>| WheelPath {
+        profile,
+        wheel_x: p.oriented_lengths().to_vec(),
+        input: vec![Input::Irregularity1.index(), Input::Irregularity2.index()],
+        v: p.v,
+        defects: defect
+            .map(|d| vec![d.build("wheelset1").unwrap(), d.build("wheelset2").unwrap()])
+            .unwrap_or_default(),
+    };
+    let oor = Defect {
+        oor_order: 8.0,
+        oor_amplitude: 1e-5,
+        ..Default::default()
+    };
+    // The joint under the front wheel during the step measured (t = 0.1 s).
+    let x_joint = p.oriented_lengths()[0] + p.v * 0.1005;
+    for (name, path) in [
+        ("flat track", path(Profile::flat(), None)),
+        (
+            "a dipped joint under a wheel",
+            path(
+                Profile::dipped_joint("j", x_joint, 0.01, 0.5).unwrap(),
+                None,
+            ),
+        ),
+        (
+            "out-of-roundness of order 8",
+            path(Profile::flat(), Some(oor)),
+        ),
+    ] {
+        let s0 = forced.model.quiet();
+        let external = Inputs::<[f64; 6]>::default();
+        g.bench_function(format!("1 ms step, {name}"), |b| {
+            b.iter(|| {
+                let mut s = s0.clone();
+                if path.active(0.1, 1e-3) {
+                    path.step(&forced.model, &mut s, &external, 0.1, black_box(1e-3))
+                        .unwrap();
+                } else {
+                    let mut e = external;
+                    forced.model.step(&mut s, &mut e, black_box(1e-3));
+                }
+                black_box(s)
+            })
+        });
+    }
+    g.finish();
+}
+
 /// A shipped configuration, assembled.
 fn train(name: &str) -> trackvehicle::model::train::Train {
     let path = format!("{}/configs/{name}.json", env!("CARGO_MANIFEST_DIR"));
@@ -223,5 +296,13 @@ fn trains(c: &mut Criterion) {
     g.finish();
 }
 
-criterion_group!(benches, spectrum, characteristic, stepping, forced, trains);
+criterion_group!(
+    benches,
+    spectrum,
+    characteristic,
+    stepping,
+    forced,
+    geometry,
+    trains
+);
 criterion_main!(benches);

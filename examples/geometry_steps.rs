@@ -33,6 +33,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         wheel_x: l.to_vec(),
         input: vec![Input::Irregularity1.index(), Input::Irregularity2.index()],
         v: p.v,
+        ..Default::default()
     };
     let t_end = 0.12;
     let force = Channel::Contact1F.index();

@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackVehicle" guid="{aec455df-279c-bd4f-521b-2adbd0cf6851}" description="Railway track-vehicle in-plane dynamics in closed form: an infinite Euler-Bernoulli beam on a damped Winkler foundation carrying a two-axle vehicle at constant speed (z positive down, SI units)" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackVehicle" guid="{0d8332a6-d3d3-19ee-fa4e-97ee1917395d}" description="Railway track-vehicle in-plane dynamics in closed form: an infinite Euler-Bernoulli beam on a damped Winkler foundation carrying a two-axle vehicle at constant speed (z positive down, SI units)" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackVehicle" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -382,37 +382,79 @@
       <Real unit="Hz" start="500"/>
     </ScalarVariable>
     <ScalarVariable name="geometry.dip.x" valueReference="97" description="start of a cosine dip r = depth (1 - cos(2 pi (x - geometry.dip.x) / length)) / 2 in the track coordinate of contact1.x (x = wheel position + v t), -1e6 to 1e6 m (docs/track.md)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="20"/>
+      <Real unit="m" min="-1000000" max="1000000" start="20"/>
     </ScalarVariable>
     <ScalarVariable name="geometry.dip.length" valueReference="98" description="length of the cosine dip, 1e-3 to 1e3 m" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="1"/>
+      <Real unit="m" min="0.001" max="1000" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="geometry.dip.depth" valueReference="99" description="depth of the cosine dip (positive down, like irregularity1.r), within +-0.1 m; 0: no dip" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0"/>
+      <Real unit="m" displayUnit="mm" min="-0.1" max="0.1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="geometry.joint.x" valueReference="100" description="position of a dipped joint (two straight ramps meeting at the joint) in the track coordinate of contact1.x, -1e6 to 1e6 m" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="20"/>
+      <Real unit="m" min="-1000000" max="1000000" start="20"/>
     </ScalarVariable>
     <ScalarVariable name="geometry.joint.angle" valueReference="101" description="total dip angle 2 alpha of the dipped joint (each ramp's slope alpha), 0 to 0.1 rad; 0: no joint" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="rad" start="0"/>
+      <Real unit="rad" min="0" max="0.1" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="geometry.joint.half_length" valueReference="102" description="length of each ramp of the dipped joint, 1e-3 to 1e3 m (depth at the joint: angle x half_length / 2)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="0.5"/>
+      <Real unit="m" min="0.001" max="1000" start="0.5"/>
     </ScalarVariable>
     <ScalarVariable name="geometry.sine.start" valueReference="103" description="start of a sinusoid r = amplitude sin(2 pi (x - start) / wavelength), track coordinate of contact1.x, -1e6 to 1e6 m" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="20"/>
+      <Real unit="m" min="-1000000" max="1000000" start="20"/>
     </ScalarVariable>
     <ScalarVariable name="geometry.sine.end" valueReference="104" description="end of the sinusoid, -1e6 to 1e6 m (after its start, at most 1e5 wavelengths)" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="120"/>
+      <Real unit="m" min="-1000000" max="1000000" start="120"/>
     </ScalarVariable>
     <ScalarVariable name="geometry.sine.wavelength" valueReference="105" description="wavelength of the sinusoid, 1e-3 to 1e4 m" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" start="10"/>
+      <Real unit="m" min="0.001" max="10000" start="10"/>
     </ScalarVariable>
     <ScalarVariable name="geometry.sine.amplitude" valueReference="106" description="amplitude of the sinusoid, within +-0.1 m; 0: no sinusoid" causality="parameter" variability="fixed" initial="exact">
-      <Real unit="m" displayUnit="mm" start="0"/>
+      <Real unit="m" displayUnit="mm" min="-0.1" max="0.1" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheelset1.radius" valueReference="107" description="rolling radius of the wheelset's wheels (its defects repeat every 2 pi radius of rolled distance), 0.2 to 0.7 m" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.2" max="0.7" start="0.46"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheelset1.flat.start" valueReference="108" description="rolled distance at which the wheel flat's leading edge first reaches the rail (v t at that time), -1e6 to 1e6 m" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1000000" max="1000000" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheelset1.flat.length" valueReference="109" description="length of the wheel flat (rounded: r = depth (1 - cos(2 pi s / length)) / 2), 1e-3 to 0.3 m" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="0.001" max="0.3" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheelset1.flat.depth" valueReference="110" description="depth of the wheel flat, -5e-3 to 5e-3 m (a fresh flat of length L: L^2 / (8 radius); negative: a build-up on the tread); 0: no flat" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="-0.005" max="0.005" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheelset1.oor.amplitude" valueReference="111" description="amplitude of the out-of-roundness, -1e-3 to 1e-3 m; 0: none" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="-0.001" max="0.001" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheelset1.oor.phase" valueReference="112" description="phase of the out-of-roundness at rolled distance 0, -2 pi to 2 pi rad" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheelset2.radius" valueReference="113" description="rolling radius of the wheelset's wheels (its defects repeat every 2 pi radius of rolled distance), 0.2 to 0.7 m" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.2" max="0.7" start="0.46"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheelset2.flat.start" valueReference="114" description="rolled distance at which the wheel flat's leading edge first reaches the rail (v t at that time), -1e6 to 1e6 m" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1000000" max="1000000" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheelset2.flat.length" valueReference="115" description="length of the wheel flat (rounded: r = depth (1 - cos(2 pi s / length)) / 2), 1e-3 to 0.3 m" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="0.001" max="0.3" start="0.05"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheelset2.flat.depth" valueReference="116" description="depth of the wheel flat, -5e-3 to 5e-3 m (a fresh flat of length L: L^2 / (8 radius); negative: a build-up on the tread); 0: no flat" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="-0.005" max="0.005" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheelset2.oor.amplitude" valueReference="117" description="amplitude of the out-of-roundness, -1e-3 to 1e-3 m; 0: none" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" displayUnit="mm" min="-0.001" max="0.001" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheelset2.oor.phase" valueReference="118" description="phase of the out-of-roundness at rolled distance 0, -2 pi to 2 pi rad" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="modes.count" valueReference="0" description="number of zeros of the characteristic function in the search region (vehicle and track modes)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Integer/>
+    </ScalarVariable>
+    <ScalarVariable name="wheelset1.oor.order" valueReference="1" description="order n of the wheel's out-of-roundness r = amplitude sin(n s / radius + phase) (1: eccentricity), 1 to 40" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="wheelset2.oor.order" valueReference="2" description="order n of the wheel's out-of-roundness r = amplitude sin(n s / radius + phase) (1: eccentricity), 1 to 40" causality="parameter" variability="fixed" initial="exact">
+      <Integer start="1"/>
     </ScalarVariable>
     <ScalarVariable name="initial.rail_static" valueReference="0" description="release with the rail at rest in its static bowl (the physical release) instead of the paper's rail that follows the eight modes; stepped by the forced response (docs/forced.md)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
@@ -454,8 +496,8 @@
       <Unknown index="88" dependencies="91 92" dependenciesKind="fixed fixed"/>
       <Unknown index="89" dependencies="91 92" dependenciesKind="fixed fixed"/>
       <Unknown index="90" dependencies=""/>
-      <Unknown index="110" dependencies="91 92"/>
-      <Unknown index="111" dependencies="91 92"/>
+      <Unknown index="124" dependencies="91 92"/>
+      <Unknown index="125" dependencies="91 92"/>
     </Outputs>
     <InitialUnknowns>
       <Unknown index="33" dependencies="1 2 3 4 5"/>
@@ -492,33 +534,33 @@
       <Unknown index="64" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
       <Unknown index="65" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
       <Unknown index="66" dependencies=""/>
-      <Unknown index="67" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
-      <Unknown index="68" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
-      <Unknown index="69" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 93 94 95 109"/>
-      <Unknown index="70" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
-      <Unknown index="71" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
-      <Unknown index="72" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 93 94 96 109"/>
-      <Unknown index="73" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
-      <Unknown index="74" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
-      <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
-      <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
-      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 93 98 99 100 101 102 103 104 105 106 107 109 112"/>
-      <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
-      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
-      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 94 98 99 100 101 102 103 104 105 106 107 109 112"/>
-      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
-      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
+      <Unknown index="67" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
+      <Unknown index="68" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
+      <Unknown index="69" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 93 94 95 123"/>
+      <Unknown index="70" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
+      <Unknown index="71" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
+      <Unknown index="72" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 93 94 96 123"/>
+      <Unknown index="73" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
+      <Unknown index="74" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
+      <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
+      <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
+      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 93 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 121 122 123 126"/>
+      <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
+      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
+      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 94 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 121 122 123 126"/>
+      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
+      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
       <Unknown index="83" dependencies="7"/>
-      <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
-      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 109 112"/>
+      <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
+      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 121 122 123 126"/>
       <Unknown index="86" dependencies="8"/>
-      <Unknown index="87" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 109"/>
-      <Unknown index="88" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 109 112"/>
-      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 109"/>
-      <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 32 109"/>
-      <Unknown index="108" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="110" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 109 112"/>
-      <Unknown index="111" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 109 112"/>
+      <Unknown index="87" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
+      <Unknown index="88" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 121 122 123 126"/>
+      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 123"/>
+      <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 32 123"/>
+      <Unknown index="120" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="124" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 121 122 123 126"/>
+      <Unknown index="125" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 121 122 123 126"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

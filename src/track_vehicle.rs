@@ -10,6 +10,7 @@ use std::path::{Path, PathBuf};
 use crate::fmu::{
     DocsInfo, FmiState, FmuError, FmuModel, LogSink, ModelInfo, Status, Table, Value, LOG_WARNING,
 };
+use crate::model::defects::WheelDefect;
 use crate::model::forced::continuum::FitSettings;
 use crate::model::forced::realization::{OUTPUTS, PROBE};
 use crate::model::forced::stepper::{ForcedState, Inputs};
@@ -52,14 +53,17 @@ impl Solved {
         modal: ModalState,
         forced: Result<Box<ForcedResponse>, String>,
         profile: Profile,
+        defects: Vec<Option<WheelDefect>>,
     ) -> Solved {
         let drive = forced.as_ref().ok().map(|f| f.model.quiet());
-        let path = (!profile.is_flat()).then(|| WheelPath {
+        let path = WheelPath {
             profile,
             wheel_x: setup.params.oriented_lengths().to_vec(),
             input: vec![Input::Irregularity1.index(), Input::Irregularity2.index()],
             v: setup.params.v,
-        });
+            defects,
+        };
+        let path = (!path.is_flat()).then_some(path);
         Solved {
             probe: response.rail_row(setup.probe_xi),
             setup,
@@ -158,6 +162,11 @@ impl Solved {
 fn solve(setup: &Setup, resources: Option<&Path>) -> Result<Solved, ModelError> {
     setup.validate()?;
     let profile = geometry_profile(setup, resources)?;
+    let defects = ["wheelset1", "wheelset2"]
+        .iter()
+        .zip(&setup.defects)
+        .map(|(name, d)| d.build(name))
+        .collect::<Result<Vec<_>, _>>()?;
     // The physical release: the paper's free response without offsets (the static state),
     // the offsets carried by the forced response from the rail at rest in its bowl.
     let paper_offsets = if setup.rail_static {
@@ -203,15 +212,15 @@ fn solve(setup: &Setup, resources: Option<&Path>) -> Result<Solved, ModelError> 
             });
         }
     }
-    if !profile.is_flat() {
+    if !profile.is_flat() || defects.iter().any(Option::is_some) {
         if let Err(why) = &forced {
             return Err(ModelError::ForcedUnavailable {
-                option: "the track geometry (geometry.*)",
+                option: "the track geometry (geometry.*) and the wheel defects",
                 why: why.clone(),
             });
         }
     }
-    let mut solved = Solved::new(setup.clone(), response, modal, forced, profile);
+    let mut solved = Solved::new(setup.clone(), response, modal, forced, profile, defects);
     solved.start_drive(&Inputs::default());
     Ok(solved)
 }
@@ -674,9 +683,19 @@ impl FmuModel for TrackVehicle {
         match (row, value) {
             (Access::RailStatic, Value::Boolean(b)) => self.setup.rail_static = b,
             (Access::Setup { set, .. }, Value::Real(x)) => set(&mut self.setup, x),
+            // The Integer parameters (the wheels' out-of-roundness orders).
+            (Access::Setup { set, .. }, Value::Integer(n)) => set(&mut self.setup, f64::from(n)),
             (Access::Input(i), Value::Real(x)) => self.set_input(i.index(), x, false),
             (Access::GeometryFile, Value::String(s)) => self.setup.geometry_file = s,
             _ => {}
+        }
+    }
+
+    /// The geometry's and the wheel defects' ranges (written as min and max).
+    fn range(&self, row: &Access) -> Option<(f64, f64)> {
+        match *row {
+            Access::Setup { range, .. } => range,
+            _ => None,
         }
     }
 
@@ -839,17 +858,14 @@ impl FmuModel for TrackVehicle {
                     Some(s) => s,
                     None => self.solved.take().expect("reused"),
                 };
-                let profile = source
-                    .path
-                    .as_ref()
-                    .map(|p| p.profile.clone())
-                    .unwrap_or_default();
+                let path = source.path.unwrap_or_default();
                 let mut solved = Solved::new(
                     self.setup.clone(),
                     source.response,
                     modal,
                     source.forced,
-                    profile,
+                    path.profile,
+                    path.defects,
                 );
                 if let Some(d) = solved.drive.as_mut() {
                     for (k, z) in saved.forced.iter().enumerate() {
@@ -1032,7 +1048,7 @@ impl TrackVehicle {
             .iter()
             .zip(dv_known)
             .filter_map(|(k, &d)| match *k {
-                Access::Setup { get, set } if d != 0.0 => Some((get, set, d)),
+                Access::Setup { get, set, .. } if d != 0.0 => Some((get, set, d)),
                 _ => None,
             })
             .collect();

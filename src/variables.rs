@@ -15,6 +15,7 @@
 //! in initialisation and step mode, stores it in FMU states and describes it (see
 //! docs/fmu.md).
 
+use crate::model::defects::DEFECT_PARAMETERS as D;
 use crate::model::forced::Input;
 use crate::model::geometry::PARAMETERS as G;
 use crate::model::{
@@ -46,6 +47,8 @@ pub struct Setup {
     /// A measured profile's CSV file (`geometry.file`; empty: none): an absolute path, or one
     /// relative to the FMU's resources folder (then to the working directory).
     pub geometry_file: String,
+    /// Each wheelset's defects (`wheelsetN.flat.*`, `wheelsetN.oor.*`, docs/track.md).
+    pub defects: [crate::model::defects::Defect; 2],
 }
 
 impl Default for Setup {
@@ -59,6 +62,7 @@ impl Default for Setup {
             forced_band: 500.0,
             geometry: Default::default(),
             geometry_file: String::new(),
+            defects: Default::default(),
         }
     }
 }
@@ -97,6 +101,9 @@ pub enum Access {
     Setup {
         get: fn(&Setup) -> f64,
         set: fn(&mut Setup, f64),
+        /// The documented range, where the modelDescription states it (min, max): the
+        /// geometry's and the wheel defects'.
+        range: Option<(f64, f64)>,
     },
     /// Computed from the spectrum at initialisation.
     Spectrum(fn(&Spectrum) -> f64),
@@ -251,6 +258,7 @@ macro_rules! param {
             access: Access::Setup {
                 get: |$s: &Setup| $field,
                 set: |$s: &mut Setup, x: f64| $field = x,
+                range: None,
             },
             group: Some($group),
             initial: NONE,
@@ -274,6 +282,34 @@ macro_rules! geometry {
             access: Access::Setup {
                 get: |s: &Setup| (G[$k].get)(&s.geometry),
                 set: |s: &mut Setup, x: f64| (G[$k].set)(&mut s.geometry, x),
+                range: Some(G[$k].range),
+            },
+            group: Some(GEOMETRY),
+            initial: NONE,
+            step: NONE,
+        }
+    };
+}
+
+/// A wheelset's defect parameter: its full name, the wheelset (0, 1) and the row of
+/// `defects::DEFECT_PARAMETERS` (one table for every vehicle FMU).
+macro_rules! defect {
+    ($name:literal, $w:literal, $k:literal) => {
+        defect!($name, $w, $k, ScalarType::Real)
+    };
+    ($name:literal, $w:literal, $k:literal, $ty:expr) => {
+        Variable {
+            name: $name,
+            description: D[$k].description,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            ty: $ty,
+            unit: D[$k].unit,
+            display_unit: D[$k].display_unit,
+            access: Access::Setup {
+                get: |s: &Setup| (D[$k].get)(&s.defects[$w]),
+                set: |s: &mut Setup, x: f64| (D[$k].set)(&mut s.defects[$w], x),
+                range: Some(D[$k].range),
             },
             group: Some(GEOMETRY),
             initial: NONE,
@@ -921,6 +957,12 @@ pub const INTEGERS: [Variable; 1] = [Variable {
     step: NONE,
 }];
 
+/// The Integer parameters, after the Integer outputs so that their value references stay.
+pub const INTEGER_PARAMETERS: [Variable; 2] = [
+    defect!("wheelset1.oor.order", 0, 4, ScalarType::Integer),
+    defect!("wheelset2.oor.order", 1, 4, ScalarType::Integer),
+];
+
 /// The String variables.
 pub const STRINGS: [Variable; 1] = [Variable {
     name: "geometry.file",
@@ -937,7 +979,7 @@ pub const STRINGS: [Variable; 1] = [Variable {
 }];
 
 /// Parameters added after the inputs, so that earlier value references stay.
-pub const LATE_PARAMETERS: [Variable; 11] = [
+pub const LATE_PARAMETERS: [Variable; 23] = [
     param!(
         "forced.band",
         "Hz",
@@ -956,6 +998,18 @@ pub const LATE_PARAMETERS: [Variable; 11] = [
     geometry!(7),
     geometry!(8),
     geometry!(9),
+    defect!("wheelset1.radius", 0, 0),
+    defect!("wheelset1.flat.start", 0, 1),
+    defect!("wheelset1.flat.length", 0, 2),
+    defect!("wheelset1.flat.depth", 0, 3),
+    defect!("wheelset1.oor.amplitude", 0, 5),
+    defect!("wheelset1.oor.phase", 0, 6),
+    defect!("wheelset2.radius", 1, 0),
+    defect!("wheelset2.flat.start", 1, 1),
+    defect!("wheelset2.flat.length", 1, 2),
+    defect!("wheelset2.flat.depth", 1, 3),
+    defect!("wheelset2.oor.amplitude", 1, 5),
+    defect!("wheelset2.oor.phase", 1, 6),
 ];
 
 /// Number of Real variables.
@@ -976,6 +1030,7 @@ pub fn table() -> &'static Table<Access> {
                 .chain(INPUT_ROWS.iter())
                 .chain(LATE_PARAMETERS.iter())
                 .chain(INTEGERS.iter())
+                .chain(INTEGER_PARAMETERS.iter())
                 .chain(BOOLEANS.iter())
                 .chain(STRINGS.iter())
                 .copied()
@@ -1018,6 +1073,10 @@ impl Setup {
     pub fn validate(&self) -> Result<(), crate::model::ModelError> {
         self.params.validate_ranges()?;
         self.initial.validate()?;
+        self.geometry.profile()?;
+        for (name, d) in ["wheelset1", "wheelset2"].iter().zip(&self.defects) {
+            d.build(name)?;
+        }
         // The probe within PROBE_REACH of a wheel (the forced response fits the rail there:
         // farther, its waves need many more poles, docs/forced.md); the sensor anywhere on a
         // line of 2000 km.

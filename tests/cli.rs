@@ -561,6 +561,7 @@ fn simulate_runs_the_wheels_over_a_measured_profile() {
         wheel_x: p.oriented_lengths().to_vec(),
         input: vec![Input::Irregularity1.index(), Input::Irregularity2.index()],
         v: p.v,
+        ..Default::default()
     };
     let none: Inputs = Inputs::default();
     let mut s = forced.model.quiet();

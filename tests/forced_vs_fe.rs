@@ -107,6 +107,7 @@ fn cosine_dip_at_30_m_per_s_matches_the_finite_element_solver() {
         wheel_x: l.to_vec(),
         input: vec![Input::Irregularity1.index(), Input::Irregularity2.index()],
         v,
+        ..Default::default()
     };
     let none: Inputs = Inputs::default();
     let mut s = forced.model.quiet();

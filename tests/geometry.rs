@@ -93,6 +93,7 @@ fn a_dipped_joint_is_independent_of_the_step() {
         wheel_x: l.to_vec(),
         input: vec![Input::Irregularity1.index(), Input::Irregularity2.index()],
         v: p.v,
+        ..Default::default()
     };
     let none: Inputs = Inputs::default();
     let run = |h: f64, per_ms: usize| -> Vec<[f64; 2]> {

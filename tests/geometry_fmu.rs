@@ -15,8 +15,8 @@ use trackvehicle_fmi2::c_api::bindings::{
     fmi2CallbackFunctions, fmi2Component, fmi2Status_fmi2OK as OK,
 };
 
-/// An instance with the named Real parameters set before initialisation; None where
-/// fmi2ExitInitializationMode refuses them.
+/// An instance with the named Real (or Integer: the out-of-roundness orders) parameters set
+/// before initialisation; None where fmi2ExitInitializationMode refuses them.
 fn with(cb: &fmi2CallbackFunctions, set: &[(&str, f64)]) -> Option<fmi2Component> {
     let name = CString::new("geometry").unwrap();
     let token = CString::new(instantiation_token(&TrackVehicle::default())).unwrap();
@@ -25,7 +25,12 @@ fn with(cb: &fmi2CallbackFunctions, set: &[(&str, f64)]) -> Option<fmi2Component
         let c = fmi2Instantiate(name.as_ptr(), 1, token.as_ptr(), null(), cb, 0, 0);
         assert!(!c.is_null());
         for (n, x) in set {
-            assert_eq!(fmi2SetReal(c, &vr(n), 1, x), OK, "{n}");
+            match trackvehicle::variables::lookup(n) {
+                Some((trackvehicle::variables::ScalarType::Integer, r)) => {
+                    assert_eq!(fmi2SetInteger(c, &r, 1, &(*x as i32)), OK, "{n}")
+                }
+                _ => assert_eq!(fmi2SetReal(c, &vr(n), 1, x), OK, "{n}"),
+            }
         }
         assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
         assert_eq!(fmi2EnterInitializationMode(c), OK);
@@ -197,7 +202,8 @@ fn contact_loss_over_the_geometry_is_flagged() {
 
 /// The exported vehicles' FMUs (crates/configured) carry the same `geometry.*` parameters: the
 /// bogie coach over a dipped joint at 30 m/s, every contact force at 1 ms steps equal to 10 us
-/// steps to 0.1 % of the peak dynamic force (measured 2.5e-6 N of a 153.7 kN peak); a train of several
+/// steps to 0.1 % of the peak dynamic force (measured 2.5e-6 N of a 153.7 kN peak), and the
+/// same for a flat and an out-of-roundness on two of its wheelsets; a train of several
 /// coaches, without a forced response, has no such parameters.
 #[test]
 fn an_exported_coach_passes_a_dipped_joint_whatever_the_step() {
@@ -226,9 +232,13 @@ fn an_exported_coach_passes_a_dipped_joint_whatever_the_step() {
                 .rows()
                 .iter()
                 .find(|v| v.name == *name)
-                .unwrap_or_else(|| panic!("{name}"))
-                .access;
-            m.set(&row, Value::Real(*x));
+                .unwrap_or_else(|| panic!("{name}"));
+            let value = match row.ty {
+                trackvehicle::fmu::ScalarType::Integer => Value::Integer(*x as i32),
+                _ => Value::Real(*x),
+            };
+            let access = row.access;
+            m.set(&access, value);
         }
         m.exit_initialization(&Quiet).expect("initialised");
         m
@@ -278,12 +288,43 @@ fn an_exported_coach_passes_a_dipped_joint_whatever_the_step() {
     println!("coach: peak dynamic force {peak:.1} N; 1 ms against 10 us: {worst:.3e} N");
     assert!(peak > 1e4, "every wheel passes the joint: {peak}");
     assert!(worst <= 1e-3 * peak, "{worst} of {peak}");
+    // Wheel defects, named after the configuration's wheelsets: a flat on the third, a
+    // polygonal (order 12) wheel on the first.
+    let defects = [
+        ("coach.wheelset3.flat.depth", 3e-5),
+        ("coach.wheelset3.flat.length", 0.06),
+        ("coach.wheelset1.oor.order", 12.0),
+        ("coach.wheelset1.oor.amplitude", 1e-5),
+    ];
+    let coarse = forces(&mut instance(&defects), 1);
+    let fine = forces(&mut instance(&defects), 100);
+    let dynamic = |k: usize| {
+        coarse
+            .iter()
+            .zip(&static_force)
+            .skip(k)
+            .step_by(4)
+            .map(|(a, b)| (a - b).abs())
+            .fold(0.0, f64::max)
+    };
+    let (front, third) = (dynamic(0), dynamic(2));
+    let worst = coarse
+        .iter()
+        .zip(&fine)
+        .map(|(a, b)| (a - b).abs())
+        .fold(0.0, f64::max);
+    println!("coach defects: peaks {front:.1} N, {third:.1} N; 1 ms against 10 us: {worst:.3e} N");
+    assert!(
+        front > 1e3 && third > 1e3,
+        "both defects are felt: {front}, {third}"
+    );
+    assert!(worst <= 1e-3 * front.max(third), "{worst}");
     let train = ConfiguredVehicle::from_text(&shipped("train4")).expect("valid");
     assert!(!train
         .table()
         .rows()
         .iter()
-        .any(|v| v.name.starts_with("geometry.")));
+        .any(|v| v.name.starts_with("geometry.") || v.name.ends_with(".flat.depth")));
 }
 
 /// `geometry.file` (issue 11's interface), a String parameter: fmi2SetString and fmi2GetString
@@ -359,5 +400,166 @@ fn a_measured_profile_from_geometry_file() {
     for c in [measured, in_resources, built_in, flat] {
         // SAFETY: live instances, freed once.
         unsafe { fmi2FreeInstance(c) };
+    }
+}
+
+/// A flat (50 mm, 20 um deep) on wheelset 1 and an eighth-order out-of-roundness (10 um) on
+/// wheelset 2, rolled at 30 m/s for half a second (five revolutions): every contact force at
+/// 1 ms steps equals 10 us steps to 0.1 % of the peak dynamic force (the FMU steps through
+/// every breakpoint of every revolution).
+#[test]
+fn wheel_defects_at_1_ms_equal_10_us() {
+    let cb = callbacks();
+    let defects = [
+        ("wheelset1.flat.depth", 2e-5),
+        ("wheelset1.flat.length", 0.05),
+        ("wheelset2.oor.order", 8.0),
+        ("wheelset2.oor.amplitude", 1e-5),
+        ("wheelset2.oor.phase", 0.4),
+    ];
+    let coarse = with(&cb, &defects).expect("valid");
+    let fine = with(&cb, &defects).expect("valid");
+    let flat = with(&cb, &[]).expect("valid");
+    let static_force = [get(flat, "contact1.F"), get(flat, "contact2.F")];
+    let a = forces(coarse, 500, 1);
+    let b = forces(fine, 500, 100);
+    let mut peak = [0.0f64; 2];
+    let mut worst = 0.0f64;
+    for (x, y) in a.iter().zip(&b) {
+        for w in 0..2 {
+            peak[w] = peak[w].max((x[w] - static_force[w]).abs());
+            worst = worst.max((x[w] - y[w]).abs());
+        }
+    }
+    let top = peak[0].max(peak[1]);
+    println!("peak dynamic forces {peak:.1?} N; 1 ms against 10 us: {worst:.3e} N");
+    assert!(
+        peak[0] > 1e3 && peak[1] > 1e3,
+        "both defects are felt: {peak:?}"
+    );
+    assert!(worst <= 1e-3 * top, "{worst} of {top}");
+    // SAFETY: live instances, freed once.
+    unsafe {
+        for c in [coarse, fine, flat] {
+            fmi2FreeInstance(c);
+        }
+    }
+}
+
+/// The flat's bookkeeping against the track's: a flat on wheelset 1 first reaching the rail
+/// after 1 m of rolling is, for the front wheel, the same as cosine dips laid on the track at
+/// contact1.x(0) + 1 m + k 2 pi R. Over 0.3 s (three revolutions, before the rear wheel reaches
+/// the first dip) the flat's run equals the sum of the three dips' runs less twice the flat
+/// track's, both contact forces to 1e-9 of their swing (the model is linear).
+#[test]
+fn a_wheel_flat_is_the_track_dips_its_revolutions_meet() {
+    let cb = callbacks();
+    let (depth, length, radius) = (1e-4, 0.04, 0.45);
+    let flat_wheel = with(
+        &cb,
+        &[
+            ("wheelset1.flat.depth", depth),
+            ("wheelset1.flat.length", length),
+            ("wheelset1.radius", radius),
+            ("wheelset1.flat.start", 1.0),
+        ],
+    )
+    .expect("valid");
+    let smooth = with(&cb, &[]).expect("valid");
+    let x1 = get(smooth, "contact1.x");
+    let x2 = get(smooth, "contact2.x");
+    let circumference = 2.0 * std::f64::consts::PI * radius;
+    let dips: Vec<fmi2Component> = (0..3)
+        .map(|k| {
+            let x = x1 + 1.0 + k as f64 * circumference;
+            assert!(
+                x - x2 > 0.3 * 30.0 + length,
+                "the rear wheel stays off the dips"
+            );
+            with(
+                &cb,
+                &[
+                    ("geometry.dip.x", x),
+                    ("geometry.dip.length", length),
+                    ("geometry.dip.depth", depth),
+                ],
+            )
+            .expect("valid")
+        })
+        .collect();
+    let run = |c| forces(c, 300, 1);
+    let (a, s) = (run(flat_wheel), run(smooth));
+    let d: Vec<_> = dips.iter().map(|c| run(*c)).collect();
+    let (mut worst, mut swing) = (0.0f64, 0.0f64);
+    for n in 0..300 {
+        for w in 0..2 {
+            let sum = d[0][n][w] + d[1][n][w] + d[2][n][w] - 2.0 * s[n][w];
+            worst = worst.max((a[n][w] - sum).abs());
+            swing = swing.max((a[n][w] - s[n][w]).abs());
+        }
+    }
+    println!("flat against three dips: {worst:.3e} N of a {swing:.1} N swing");
+    assert!(swing > 1e3 && worst < 1e-9 * swing, "{worst} of {swing}");
+    // SAFETY: live instances, freed once.
+    unsafe {
+        for c in dips.into_iter().chain([flat_wheel, smooth]) {
+            fmi2FreeInstance(c);
+        }
+    }
+}
+
+/// A fresh flat (50 mm long, 50^2 / (8 x 460) = 0.68 mm deep) at 30 m/s lifts the wheel off:
+/// the step that first sees a negative contact force returns fmi2Warning with contact1.lost.
+/// Invalid defects are refused at initialisation.
+#[test]
+fn a_wheel_lifting_off_a_flat_is_flagged_and_invalid_defects_are_refused() {
+    use trackvehicle::variables::{lookup, ScalarType};
+    use trackvehicle_fmi2::c_api::bindings::fmi2Status_fmi2Warning as WARNING;
+    let cb = callbacks();
+    let c = with(
+        &cb,
+        &[
+            ("wheelset1.flat.length", 0.05),
+            ("wheelset1.flat.depth", 0.05f64.powi(2) / (8.0 * 0.46)),
+        ],
+    )
+    .expect("valid");
+    let Some((ScalarType::Boolean, lost)) = lookup("contact1.lost") else {
+        panic!("contact1.lost is a Boolean")
+    };
+    let mut warned_at = None;
+    for n in 0..100 {
+        // SAFETY: a live instance; one value reference and room for its value.
+        let (status, flag) = unsafe {
+            let status = fmi2DoStep(c, n as f64 * 1e-3, 1e-3, 1);
+            let mut flag = 0;
+            assert_eq!(fmi2GetBoolean(c, &lost, 1, &mut flag), OK);
+            (status, flag)
+        };
+        assert!(status == OK || status == WARNING, "step {n}: {status}");
+        if status == WARNING {
+            assert_eq!(flag, 1, "the warning's step has contact1.lost");
+            assert!(get(c, "contact1.F") < 0.0);
+            warned_at = Some(n);
+            break;
+        }
+    }
+    // The flat reaches the rail after 1 m of rolling: at 33.3 ms.
+    let n = warned_at.expect("the wheel lifts off a fresh 50 mm flat at 30 m/s");
+    assert!((33..=36).contains(&n), "lifted off at step {n}");
+    // SAFETY: a live instance, freed once.
+    unsafe { fmi2FreeInstance(c) };
+    for set in [
+        [
+            ("wheelset1.flat.depth", 1e-3),
+            ("wheelset1.flat.length", 0.5),
+        ],
+        [
+            ("wheelset2.oor.amplitude", 1e-5),
+            ("wheelset2.oor.order", 41.0),
+        ],
+        [("wheelset2.radius", 5.0), ("wheelset2.oor.phase", 0.0)],
+    ] {
+        assert!(with(&cb, &set).is_none(), "{set:?} accepted");
     }
 }

@@ -63,7 +63,7 @@ fn perturbed<M: FmuModel>(m: &mut M, known: &Variable<M::Access>) -> Value {
             let mut x = [0.0];
             m.get_real(INIT, &rows, &mut x).expect("readable");
             let step = if x[0] == 0.0 { 1e-3 } else { 1e-3 * x[0] };
-            Value::Real(x[0] + step)
+            Value::Real(within(m, known, x[0], x[0] + step))
         }
         ScalarType::Integer => {
             let mut x = [0];
@@ -83,6 +83,24 @@ fn perturbed<M: FmuModel>(m: &mut M, known: &Variable<M::Access>) -> Value {
             std::fs::write(&path, "x,r\n-50,0\n-49,1e-4\n49,1e-4\n50,0\n").expect("a temp file");
             Value::String(path.display().to_string())
         }
+    }
+}
+
+/// `to`, or where the known's documented range (its min and max) ends before it, a step as
+/// large within the range: from `x` the other way, or to the bound.
+fn within<M: FmuModel>(m: &M, known: &Variable<M::Access>, x: f64, to: f64) -> f64 {
+    match m.range(&known.access) {
+        Some((lo, hi)) if !(lo..=hi).contains(&to) => {
+            let back = x - (to - x);
+            if (lo..=hi).contains(&back) {
+                back
+            } else if to > hi {
+                hi
+            } else {
+                lo
+            }
+        }
+        _ => to,
     }
 }
 
@@ -432,6 +450,12 @@ fn generic<M: FmuModel>(choice: &[(&str, Value)]) -> M {
             } else {
                 x[0] * 1.25f64.powf(u)
             };
+            // Within the documented range where there is one (the wheel defects' amplitudes
+            // end at 1 mm).
+            let value = match m.range(&v.access) {
+                Some((lo, hi)) => value.clamp(lo, hi),
+                None => value,
+            };
             m.set(&v.access, Value::Real(value));
         }
     }
@@ -462,7 +486,10 @@ fn declared_but_still<M: FmuModel>(
             let value = match perturbed(&mut m, known) {
                 // A tenth, so that weak dependencies (the contact damper on the carbody's
                 // modes) show above rounding.
-                Value::Real(x) => Value::Real(x + 99.0 * (x - current_real(&mut m, known))),
+                Value::Real(x) => {
+                    let now = current_real(&mut m, known);
+                    Value::Real(within(&m, known, now, x + 99.0 * (x - now)))
+                }
                 other => other,
             };
             m.set(&known.access, value);

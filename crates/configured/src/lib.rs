@@ -40,6 +40,7 @@ use trackvehicle_fmi2::fmu::{
     ScalarType, Status, Table, Value, Variability, Variable,
 };
 use trackvehicle_model::config::{NamedField, TrainConfig};
+use trackvehicle_model::defects::{Defect, DEFECT_PARAMETERS};
 use trackvehicle_model::forced::continuum::FitSettings;
 use trackvehicle_model::forced::stepper::{ForcedState, Inputs};
 use trackvehicle_model::geometry::{self, Features, WheelPath};
@@ -77,6 +78,11 @@ pub enum Access {
     Input(usize),
     /// The built-in track geometry's parameter `geometry::PARAMETERS[i]` (single vehicles).
     Geometry(usize),
+    /// Wheel `wheel`'s defect parameter `defects::DEFECT_PARAMETERS[k]` (single vehicles).
+    Defect {
+        wheel: usize,
+        k: usize,
+    },
 }
 
 /// What one configuration defines: its structure, its default values and its table. Interned:
@@ -268,6 +274,23 @@ fn rows(
             );
             row.display_unit = g.display_unit;
             rows.push(row);
+        }
+        for (wheel, name) in train.wheels.iter().enumerate() {
+            for (k, d) in DEFECT_PARAMETERS.iter().enumerate() {
+                let mut row = parameter(
+                    format!("{name}.{}", d.suffix),
+                    d.unit.unwrap_or("1"),
+                    d.description.to_string(),
+                    Access::Defect { wheel, k },
+                    EVERY_PARAMETER,
+                );
+                row.unit = d.unit;
+                row.display_unit = d.display_unit;
+                if d.whole {
+                    row.ty = ScalarType::Integer;
+                }
+                rows.push(row);
+            }
         }
     }
     let every = Dependencies {
@@ -480,6 +503,8 @@ struct Setup {
     params: Params,
     offsets: Vec<f64>,
     geometry: Features,
+    /// Each wheel's (wheelset's) defects.
+    defects: Vec<Defect>,
 }
 
 /// What a setup solves to: the free response and, for a configuration with inputs, the
@@ -562,6 +587,7 @@ impl ConfiguredVehicle {
                 params: Params::default(),
                 offsets: vec![0.0; 2 * def.train.dofs.len()],
                 geometry: Features::default(),
+                defects: vec![Defect::default(); def.train.wheels.len()],
             },
             solved: None,
             failed: None,
@@ -674,6 +700,15 @@ impl ConfiguredVehicle {
             }
         }
         let profile = s.geometry.profile().map_err(model_error)?;
+        let defects = self
+            .def
+            .train
+            .wheels
+            .iter()
+            .zip(&s.defects)
+            .map(|(name, d)| d.build(name))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(model_error)?;
         let train = Train::new(&s.config);
         if train.wheels != self.def.train.wheels {
             return Err(FmuError::Model(format!(
@@ -712,7 +747,7 @@ impl ConfiguredVehicle {
             _ => Ok(f),
         });
         let path = match &forced {
-            _ if profile.is_flat() => None,
+            _ if profile.is_flat() && defects.iter().all(Option::is_none) => None,
             Ok(f) => Some(WheelPath {
                 profile,
                 wheel_x: train.wheel_x.clone(),
@@ -723,10 +758,11 @@ impl ConfiguredVehicle {
                     })
                     .collect(),
                 v: s.params.v,
+                defects,
             }),
             Err(why) => {
                 return Err(model_error(ModelError::ForcedUnavailable {
-                    option: "the track geometry (geometry.*)",
+                    option: "the track geometry (geometry.*) and the wheel defects",
                     why: why.clone(),
                 }))
             }
@@ -799,7 +835,11 @@ fn release_drive(models: &Models, f: &TrainForced, inputs: &Inputs<Vec<f64>>) ->
 fn is_parameter(a: &Access) -> bool {
     matches!(
         a,
-        Access::Track(_) | Access::Field(_) | Access::Initial(_) | Access::Geometry(_)
+        Access::Track(_)
+            | Access::Field(_)
+            | Access::Initial(_)
+            | Access::Geometry(_)
+            | Access::Defect { .. }
     )
 }
 
@@ -820,6 +860,7 @@ impl ConfiguredVehicle {
             Access::Field(i) => self.def.fields[i].field.get(&self.setup.config),
             Access::Initial(i) => self.setup.offsets[i],
             Access::Geometry(i) => (geometry::PARAMETERS[i].get)(&self.setup.geometry),
+            Access::Defect { wheel, k } => (DEFECT_PARAMETERS[k].get)(&self.setup.defects[wheel]),
             _ => 0.0,
         };
         let seed: Vec<(Access, f64, f64)> = knowns
@@ -1076,6 +1117,9 @@ impl FmuModel for ConfiguredVehicle {
                 Access::Field(i) => self.def.fields[i].field.get(&self.setup.config),
                 Access::Initial(i) => self.setup.offsets[i],
                 Access::Geometry(i) => (geometry::PARAMETERS[i].get)(&self.setup.geometry),
+                Access::Defect { wheel, k } => {
+                    (DEFECT_PARAMETERS[k].get)(&self.setup.defects[wheel])
+                }
                 Access::VCritical => self.solve()?.models.response.spectrum.critical_velocity,
                 Access::Channel(c) => self.current_outputs()?[c],
                 Access::Input(i) => self.inputs.u[i],
@@ -1094,6 +1138,9 @@ impl FmuModel for ConfiguredVehicle {
         for (o, a) in out.iter_mut().zip(rows) {
             match a {
                 Access::ModesCount => *o = self.solve()?.models.response.spectrum.count as i32,
+                &Access::Defect { wheel, k } if DEFECT_PARAMETERS[k].whole => {
+                    *o = (DEFECT_PARAMETERS[k].get)(&self.setup.defects[wheel]) as i32
+                }
                 _ => return Err(wrong_type()),
             }
         }
@@ -1125,6 +1172,7 @@ impl FmuModel for ConfiguredVehicle {
             Access::Track(k) => Some(Params::ranges()[k]),
             Access::Field(i) => self.def.fields[i].range,
             Access::Geometry(i) => Some(geometry::PARAMETERS[i].range),
+            Access::Defect { k, .. } => Some(DEFECT_PARAMETERS[k].range),
             Access::Initial(i) => {
                 let limit = if i < self.def.train.dofs.len() {
                     OFFSET_LIMIT
@@ -1152,12 +1200,20 @@ impl FmuModel for ConfiguredVehicle {
     }
 
     fn set(&mut self, row: &Access, value: Value) {
-        let Value::Real(x) = value else { return };
+        let x = match value {
+            Value::Real(x) => x,
+            // The Integer parameters (the wheels' out-of-roundness orders).
+            Value::Integer(n) => f64::from(n),
+            _ => return,
+        };
         match *row {
             Access::Track(k) => self.setup.params = self.setup.params.with_value(k, x),
             Access::Field(i) => self.def.fields[i].field.set(&mut self.setup.config, x),
             Access::Initial(i) => self.setup.offsets[i] = x,
             Access::Geometry(i) => (geometry::PARAMETERS[i].set)(&mut self.setup.geometry, x),
+            Access::Defect { wheel, k } => {
+                (DEFECT_PARAMETERS[k].set)(&mut self.setup.defects[wheel], x)
+            }
             // Before the release it changes the release (built with it at
             // fmi2ExitInitializationMode); after, it acts from the state's time on.
             Access::Input(i) => self.inputs.u[i] = x,
@@ -1565,6 +1621,7 @@ mod tests {
                     Access::Track(k) => Params::default().value(k).0,
                     Access::Initial(_) => 0.0,
                     Access::Geometry(i) => (geometry::PARAMETERS[i].get)(&Features::default()),
+                    Access::Defect { k, .. } => (DEFECT_PARAMETERS[k].get)(&Defect::default()),
                     _ => unreachable!("parameters only"),
                 };
                 assert_eq!(x[0], expected, "{name}: {}", v.name);
@@ -1740,7 +1797,10 @@ mod refusals {
         };
         let mut reference = freight();
         let before = read(&mut reference);
-        for p in rows.iter().filter(|v| v.causality == Causality::Parameter) {
+        for p in rows
+            .iter()
+            .filter(|v| v.causality == Causality::Parameter && v.ty == ScalarType::Real)
+        {
             let mut m = freight();
             let mut x = [0.0];
             m.get_real(FmiState::Instantiated, &[p.access], &mut x)

@@ -17,6 +17,7 @@
 
 use std::fmt;
 
+use crate::defects::WheelDefect;
 use crate::error::ModelError;
 use crate::forced::stepper::{ForcedModel, ForcedState, InputVector, Inputs};
 
@@ -257,8 +258,13 @@ impl Profile {
                 })
             };
             let (x, r) = (parse("x", x)?, parse("r", r)?);
-            finite(&format!("line {n}: x"), x)?;
-            bounded(&format!("line {n}: r"), r)?;
+            // (The names formatted only for a refusal: a 1 km profile at 1 cm has 1e5 lines.)
+            if !x.is_finite() {
+                finite(&format!("line {n}: x"), x)?;
+            }
+            if !(r.is_finite() && r.abs() <= R_LIMIT) {
+                bounded(&format!("line {n}: r"), r)?;
+            }
             if let Some(&(last, _)) = samples.last() {
                 if x <= last {
                     return refuse(format!(
@@ -289,7 +295,7 @@ impl Profile {
     }
 
     /// Cubic Hermite pieces of f = [r, dr/dx] on [a, b]: `n` equal pieces.
-    fn hermite(a: f64, b: f64, n: usize, f: impl Fn(f64) -> [f64; 2]) -> Profile {
+    pub(crate) fn hermite(a: f64, b: f64, n: usize, f: impl Fn(f64) -> [f64; 2]) -> Profile {
         let at = |k: usize| {
             if k == n {
                 b
@@ -582,7 +588,7 @@ pub const PARAMETERS: [FeatureParameter; 10] = [
 
 /// What the wheels see of a profile: each wheel at x_j(t) = X_j + v t (the `contactN.x`
 /// output's frame), its irregularity an input of the forced response.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, Default)]
 pub struct WheelPath {
     pub profile: Profile,
     /// X_j of each wheel (front first) [m].
@@ -591,36 +597,57 @@ pub struct WheelPath {
     pub input: Vec<usize>,
     /// Speed [m/s].
     pub v: f64,
+    /// Each wheel's defect (a flat, an out-of-roundness) in its rolled distance v t: as many as
+    /// wheels, or empty for none.
+    pub defects: Vec<Option<WheelDefect>>,
 }
 
 impl WheelPath {
-    /// Wheel j's r and dr/dt at time t.
+    /// Wheel j's defect, if it has one.
+    fn defect(&self, j: usize) -> Option<&WheelDefect> {
+        self.defects.get(j).and_then(Option::as_ref)
+    }
+
+    /// Wheel j's r and dr/dt at time t: the track's under it plus its own defect's.
     pub fn at(&self, j: usize, t: f64) -> [f64; 2] {
-        let [r, slope] = self.profile.value(self.wheel_x[j] + self.v * t);
+        let [mut r, mut slope] = self.profile.value(self.wheel_x[j] + self.v * t);
+        if let Some(d) = self.defect(j) {
+            let [a, b] = d.value(self.v * t);
+            r += a;
+            slope += b;
+        }
         [r, self.v * slope]
     }
 
-    /// The times in (t, t + h) at which a wheel crosses a breakpoint, sorted, without
-    /// duplicates closer than 1e-12 h (a cut shorter than that would be rounding).
+    /// The times in (t, t + h) at which a wheel crosses a breakpoint of the track's profile or
+    /// of its own defect, sorted, without duplicates closer than 1e-12 h (a cut shorter than
+    /// that would be rounding).
     pub fn cuts(&self, t: f64, h: f64) -> Vec<f64> {
         let mut out = Vec::new();
-        if self.profile.is_flat() || self.v <= 0.0 {
+        if self.v <= 0.0 {
             return out;
         }
         let end = t + h;
-        for &x in &self.wheel_x {
-            let mut at = x + self.v * t;
-            while let Some(b) = self.profile.next_breakpoint(at) {
-                let tb = (b - x) / self.v;
-                if tb >= end {
-                    break;
+        if !self.profile.is_flat() {
+            for &x in &self.wheel_x {
+                let mut at = x + self.v * t;
+                while let Some(b) = self.profile.next_breakpoint(at) {
+                    let tb = (b - x) / self.v;
+                    if tb >= end {
+                        break;
+                    }
+                    if tb > t {
+                        out.push(tb);
+                    }
+                    at = b;
                 }
-                if tb > t {
-                    out.push(tb);
-                }
-                at = b;
             }
         }
+        let mut rolled = Vec::new();
+        for d in self.defects.iter().flatten() {
+            d.crossings(self.v * t, self.v * end, &mut rolled);
+        }
+        out.extend(rolled.iter().map(|s| s / self.v));
         out.sort_by(f64::total_cmp);
         out.dedup_by(|a, b| (*a - *b).abs() <= 1e-12 * h);
         out.retain(|c| *c - t > 1e-12 * h && end - *c > 1e-12 * h);
@@ -633,7 +660,13 @@ impl WheelPath {
         let mut c = vec![[0.0; 4]; inputs];
         let v = self.v;
         for (j, &x) in self.wheel_x.iter().enumerate() {
-            let l = self.profile.local(x + v * t, x + v * (t + 0.5 * h));
+            let mut l = self.profile.local(x + v * t, x + v * (t + 0.5 * h));
+            if let Some(d) = self.defect(j) {
+                let own = d.local(v * t, v * (t + 0.5 * h));
+                for (a, b) in l.iter_mut().zip(own) {
+                    *a += b;
+                }
+            }
             let k = self.input[j];
             for (n, (s, a)) in c[k].iter_mut().zip(l).enumerate() {
                 *s += a * v.powi(n as i32);
@@ -642,16 +675,24 @@ impl WheelPath {
         c
     }
 
-    /// Whether any wheel is on a piece of the profile during [t, t + h].
+    /// Whether any wheel is on a piece of the profile or of its defect during [t, t + h].
     pub fn active(&self, t: f64, h: f64) -> bool {
+        let (s0, s1) = (self.v * t, self.v * (t + h));
+        if self.defects.iter().flatten().any(|d| d.touches(s0, s1)) {
+            return true;
+        }
         let Some((first, last)) = self.profile.pieces.first().zip(self.profile.pieces.last())
         else {
             return false;
         };
-        self.wheel_x.iter().any(|&x| {
-            let (a, b) = (x + self.v * t, x + self.v * (t + h));
-            b >= first.x0 && a < last.x1
-        })
+        self.wheel_x
+            .iter()
+            .any(|&x| x + s1 >= first.x0 && x + s0 < last.x1)
+    }
+
+    /// Whether the path has nothing under any wheel, ever.
+    pub fn is_flat(&self) -> bool {
+        self.profile.is_flat() && self.defects.iter().all(Option::is_none)
     }
 }
 
@@ -735,6 +776,7 @@ mod tests {
             wheel_x: vec![0.4, -1.0],
             input: vec![1, 0],
             v: 20.0,
+            ..Default::default()
         };
         let (t, h) = (0.0, 0.2);
         let mut cuts = path.cuts(t, h);

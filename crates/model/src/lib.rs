@@ -11,6 +11,7 @@ pub mod cmath;
 pub mod config;
 mod counting;
 pub mod dd;
+pub mod defects;
 pub mod diagnosis;
 pub mod error;
 pub mod forced;

@@ -646,6 +646,7 @@ fn simulate(
                 wheel_x: p.oriented_lengths().to_vec(),
                 input: vec![Input::Irregularity1.index(), Input::Irregularity2.index()],
                 v: p.v,
+                ..Default::default()
             };
             let start = path.inputs_at(&Inputs::zeros(INPUTS), 0.0);
             let mut u = [0.0; INPUTS];
@@ -765,6 +766,7 @@ fn simulate_train(
                 wheel_x: train.wheel_x.clone(),
                 input,
                 v: p.v,
+                ..Default::default()
             };
             let start = path.inputs_at(&Inputs::zeros(f.inputs.len()), 0.0);
             Some(Driven {

@@ -42,21 +42,29 @@ fn phi2(z: C64) -> C64 {
     }
 }
 
-/// e^z and phi_1(z) ... phi_4(z), phi_n(z) = sum_k z^k / (k + n)!: by the series where |z| < 2,
-/// else by phi_(n+1) = (phi_n - 1/n!) / z from phi_1 (each step divides the error by |z|).
+/// e^z and phi_1(z) ... phi_4(z), phi_n(z) = sum_k z^k / (k + n)!. Where |z| < 2: phi_4 by its
+/// series, to the term below 1e-18 (its sum is at least 1/24 - 2/120: 2.4e-17 relative; 17
+/// terms at |z| = 2, 5 at 0.05), then down by phi_n = 1/n! + z phi_(n+1) (each step multiplies
+/// the error by |z| and adds a constant at least as large: no growth relative to phi_n), e^z
+/// directly. Else up by phi_(n+1) = (phi_n - 1/n!) / z from phi_1 (each step divides the error
+/// by |z|). (Before: each phi_n by 30 terms of its own series, eight times the work; a stretch
+/// of a wheel over a defect costs this once per mode.)
 fn phi_sequence(z: C64) -> [C64; 5] {
     let mut out = [C64::new(0.0, 0.0); 5];
     out[0] = z.exp();
     if z.norm_sqr() < 4.0 {
-        // 1/(n)! then the series of each phi_n to 30 terms (2^30 / 30! < 1e-23).
-        for (n, o) in out.iter_mut().enumerate().skip(1) {
-            let mut term = C64::new(1.0 / (1..=n).map(|k| k as f64).product::<f64>(), 0.0);
-            let mut sum = term;
-            for k in 1..30 {
-                term = term * z / (k + n) as f64;
-                sum += term;
+        let mut term = C64::new(1.0 / 24.0, 0.0);
+        let mut sum = term;
+        for k in 1..40 {
+            term = term * z / (k + 4) as f64;
+            sum += term;
+            if term.norm_sqr() < 1e-36 {
+                break;
             }
-            *o = sum;
+        }
+        out[4] = sum;
+        for (n, fact) in [(3, 6.0), (2, 2.0), (1, 1.0)] {
+            out[n] = 1.0 / fact + z * out[n + 1];
         }
     } else {
         out[1] = phi1(z);
@@ -707,6 +715,45 @@ impl ForcedModel {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// phi_sequence against each phi_n summed from its own series (60 terms, |z| < 2: the
+    /// evaluation it replaced) and, beyond, against the closed forms phi_1 = (e^z - 1) / z and
+    /// phi_2 = (e^z - 1 - z) / z^2: relative 1e-14 over 20,000 points of the disk of radius 3.
+    #[test]
+    fn phi_sequence_matches_each_series() {
+        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
+        let mut uniform = || {
+            seed ^= seed << 13;
+            seed ^= seed >> 7;
+            seed ^= seed << 17;
+            (seed >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let mut worst = 0.0f64;
+        for _ in 0..20_000 {
+            let (r, a) = (3.0 * uniform().sqrt(), std::f64::consts::TAU * uniform());
+            let z = C64::from_polar(r, a);
+            let got = phi_sequence(z);
+            for (n, g) in got.iter().enumerate().skip(1) {
+                let exact = if r < 2.0 {
+                    let mut term = C64::new(1.0 / (1..=n).map(|k| k as f64).product::<f64>(), 0.0);
+                    let mut sum = term;
+                    for k in 1..60 {
+                        term = term * z / (k + n) as f64;
+                        sum += term;
+                    }
+                    sum
+                } else {
+                    match n {
+                        1 => (z.exp() - 1.0) / z,
+                        2 => (z.exp() - 1.0 - z) / (z * z),
+                        _ => continue,
+                    }
+                };
+                worst = worst.max((g - exact).norm() / exact.norm());
+            }
+        }
+        assert!(worst < 1e-14, "{worst:e}");
+    }
 
     #[test]
     fn phi2_series_and_closed_form_agree_where_they_meet() {
