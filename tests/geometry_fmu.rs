@@ -59,6 +59,32 @@ fn forces(c: fmi2Component, ms: usize, per_ms: usize) -> Vec<[f64; 2]> {
     out
 }
 
+/// Steps of 1 ms until the first fmi2Warning (at most `steps`): its step, where contact1.lost
+/// reads true and contact1.F is negative; every other step fmi2OK.
+fn first_lift_off(c: fmi2Component, steps: usize) -> Option<usize> {
+    use trackvehicle::variables::{lookup, ScalarType};
+    use trackvehicle_fmi2::c_api::bindings::fmi2Status_fmi2Warning as WARNING;
+    let Some((ScalarType::Boolean, lost)) = lookup("contact1.lost") else {
+        panic!("contact1.lost is a Boolean")
+    };
+    for n in 0..steps {
+        // SAFETY: a live instance; one value reference and room for its value.
+        let (status, flag) = unsafe {
+            let status = fmi2DoStep(c, n as f64 * 1e-3, 1e-3, 1);
+            let mut flag = 0;
+            assert_eq!(fmi2GetBoolean(c, &lost, 1, &mut flag), OK);
+            (status, flag)
+        };
+        assert!(status == OK || status == WARNING, "step {n}: {status}");
+        if status == WARNING {
+            assert_eq!(flag, 1, "the warning's step has contact1.lost");
+            assert!(get(c, "contact1.F") < 0.0);
+            return Some(n);
+        }
+    }
+    None
+}
+
 const JOINT: [(&str, f64); 3] = [
     ("geometry.joint.x", 8.0),
     ("geometry.joint.angle", 0.01),
@@ -160,8 +186,6 @@ fn an_invalid_geometry_is_refused() {
 /// true then.
 #[test]
 fn contact_loss_over_the_geometry_is_flagged() {
-    use trackvehicle::variables::{lookup, ScalarType};
-    use trackvehicle_fmi2::c_api::bindings::fmi2Status_fmi2Warning as WARNING;
     let cb = callbacks();
     let c = with(
         &cb,
@@ -172,28 +196,8 @@ fn contact_loss_over_the_geometry_is_flagged() {
         ],
     )
     .expect("valid");
-    let Some((ScalarType::Boolean, lost)) = lookup("contact1.lost") else {
-        panic!("contact1.lost is a Boolean")
-    };
-    let mut warned_and_lost = false;
-    for n in 0..300 {
-        // SAFETY: a live instance; one value reference and room for its value.
-        let (status, flag) = unsafe {
-            let status = fmi2DoStep(c, n as f64 * 1e-3, 1e-3, 1);
-            let mut flag = 0;
-            assert_eq!(fmi2GetBoolean(c, &lost, 1, &mut flag), OK);
-            (status, flag)
-        };
-        assert!(status == OK || status == WARNING, "step {n}: {status}");
-        if status == WARNING {
-            assert_eq!(flag, 1, "the warning's step has contact1.lost");
-            assert!(get(c, "contact1.F") < 0.0);
-            warned_and_lost = true;
-            break;
-        }
-    }
     assert!(
-        warned_and_lost,
+        first_lift_off(c, 300).is_some(),
         "the wheel lifts off over a 4 mm x 0.3 m dip at 30 m/s"
     );
     // SAFETY: a live instance, freed once.
@@ -513,8 +517,6 @@ fn a_wheel_flat_is_the_track_dips_its_revolutions_meet() {
 /// Invalid defects are refused at initialisation.
 #[test]
 fn a_wheel_lifting_off_a_flat_is_flagged_and_invalid_defects_are_refused() {
-    use trackvehicle::variables::{lookup, ScalarType};
-    use trackvehicle_fmi2::c_api::bindings::fmi2Status_fmi2Warning as WARNING;
     let cb = callbacks();
     let c = with(
         &cb,
@@ -524,28 +526,8 @@ fn a_wheel_lifting_off_a_flat_is_flagged_and_invalid_defects_are_refused() {
         ],
     )
     .expect("valid");
-    let Some((ScalarType::Boolean, lost)) = lookup("contact1.lost") else {
-        panic!("contact1.lost is a Boolean")
-    };
-    let mut warned_at = None;
-    for n in 0..100 {
-        // SAFETY: a live instance; one value reference and room for its value.
-        let (status, flag) = unsafe {
-            let status = fmi2DoStep(c, n as f64 * 1e-3, 1e-3, 1);
-            let mut flag = 0;
-            assert_eq!(fmi2GetBoolean(c, &lost, 1, &mut flag), OK);
-            (status, flag)
-        };
-        assert!(status == OK || status == WARNING, "step {n}: {status}");
-        if status == WARNING {
-            assert_eq!(flag, 1, "the warning's step has contact1.lost");
-            assert!(get(c, "contact1.F") < 0.0);
-            warned_at = Some(n);
-            break;
-        }
-    }
     // The flat reaches the rail after 1 m of rolling: at 33.3 ms.
-    let n = warned_at.expect("the wheel lifts off a fresh 50 mm flat at 30 m/s");
+    let n = first_lift_off(c, 100).expect("the wheel lifts off a fresh 50 mm flat at 30 m/s");
     assert!((33..=36).contains(&n), "lifted off at step {n}");
     // SAFETY: a live instance, freed once.
     unsafe { fmi2FreeInstance(c) };

@@ -4,7 +4,7 @@ shared/paper/default-case.json."""
 
 import numpy as np
 import pytest
-from fmpy import simulate_fmu
+from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
 from conftest import PAPER_RELEASE, assert_matches, closed_form, closed_form_at
@@ -192,3 +192,26 @@ def test_a_measured_profile_set_as_a_string_start_value_equals_the_built_in_join
     swing = max(np.max(np.abs(b - f)) for b, f in zip(built_in, flat))
     worst = max(np.max(np.abs(m - b)) for m, b in zip(measured, built_in))
     assert swing > 1e4 and worst < 1e-9 * swing, (worst, swing)
+
+
+def test_wheel_defects_set_as_start_values_are_independent_of_the_communication_step(fmu_dir):
+    """fmpy sets a wheel flat (Reals) and an out-of-roundness whose order is an Integer
+    parameter: the contact forces at 1 ms communication steps equal those at 0.05 ms at every
+    millisecond, to 0.1 % of the peak dynamic force (the FMU steps through every breakpoint of
+    every revolution itself)."""
+    defects = {"wheelset1.flat.depth": 2e-5, "wheelset1.flat.length": 0.05,
+               "wheelset2.oor.order": 8, "wheelset2.oor.amplitude": 1e-5}
+    md = read_model_description(str(fmu_dir))
+    kinds = {v.name: v.type for v in md.modelVariables}
+    assert kinds["wheelset2.oor.order"] == "Integer"
+    outputs = ["contact1.F", "contact2.F"]
+    runs = [simulate_fmu(str(fmu_dir), start_values=values, stop_time=0.3,
+                         output_interval=h, output=outputs)
+            for values, h in ((defects, 1e-3), (defects, 5e-5), ({}, 1e-3))]
+    coarse, fine, smooth = runs
+    keep = np.isin(np.round(fine["time"] * 1e3, 6), np.round(coarse["time"] * 1e3, 6))
+    for name in outputs:
+        a, b = np.asarray(coarse[name]), np.asarray(fine[name])[keep]
+        peak = np.max(np.abs(a - np.asarray(smooth[name])))
+        assert len(a) == len(b) and peak > 1e3, (name, peak)
+        assert np.max(np.abs(a - b)) <= 1e-3 * peak, (name, np.max(np.abs(a - b)), peak)
