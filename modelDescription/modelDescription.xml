@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackVehicle" guid="{0d8332a6-d3d3-19ee-fa4e-97ee1917395d}" description="Railway track-vehicle in-plane dynamics in closed form: an infinite Euler-Bernoulli beam on a damped Winkler foundation carrying a two-axle vehicle at constant speed (z positive down, SI units)" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackVehicle" guid="{544a8ade-dc52-bf5c-c005-9b674c20cdef}" description="Railway track-vehicle in-plane dynamics in closed form: an infinite Euler-Bernoulli beam on a damped Winkler foundation carrying a two-axle vehicle at constant speed (z positive down, SI units)" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackVehicle" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -451,10 +451,10 @@
       <Integer/>
     </ScalarVariable>
     <ScalarVariable name="wheelset1.oor.order" valueReference="1" description="order n of the wheel's out-of-roundness r = amplitude sin(n s / radius + phase) (1: eccentricity), 1 to 40" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1"/>
+      <Integer min="1" max="40" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="wheelset2.oor.order" valueReference="2" description="order n of the wheel's out-of-roundness r = amplitude sin(n s / radius + phase) (1: eccentricity), 1 to 40" causality="parameter" variability="fixed" initial="exact">
-      <Integer start="1"/>
+      <Integer min="1" max="40" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="initial.rail_static" valueReference="0" description="release with the rail at rest in its static bowl (the physical release) instead of the paper's rail that follows the eight modes; stepped by the forced response (docs/forced.md)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>

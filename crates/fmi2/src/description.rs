@@ -177,6 +177,10 @@ struct RealXml {
 
 #[derive(Serialize)]
 struct IntegerXml {
+    #[serde(rename = "@min", skip_serializing_if = "Option::is_none")]
+    min: Option<i32>,
+    #[serde(rename = "@max", skip_serializing_if = "Option::is_none")]
+    max: Option<i32>,
     #[serde(rename = "@start", skip_serializing_if = "Option::is_none")]
     start: Option<i32>,
 }
@@ -306,7 +310,13 @@ fn build<M: FmuModel>(model: &M, guid: String) -> Description {
                 })
             }
             ScalarType::Integer => {
+                let range = match v.causality {
+                    Causality::Parameter => model.range(&v.access),
+                    _ => None,
+                };
                 integer = Some(IntegerXml {
+                    min: range.map(|r| r.0 as i32),
+                    max: range.map(|r| r.1 as i32),
                     start: match start {
                         Some(Value::Integer(x)) => Some(x),
                         _ => None,

@@ -225,9 +225,9 @@ pub trait FmuModel: Sized + Send + 'static {
         no_rows("String", rows.len())
     }
 
-    /// The documented range [min, max] of a Real parameter, written as its `min` and `max`
-    /// attributes in modelDescription.xml (masters show it and check start values against
-    /// it). Default: none written.
+    /// The documented range [min, max] of a Real or Integer parameter, written as its `min`
+    /// and `max` attributes in modelDescription.xml (masters show it and check start values
+    /// against it). Default: none written.
     fn range(&self, _row: &Self::Access) -> Option<(f64, f64)> {
         None
     }
