@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackVehicle" guid="{544a8ade-dc52-bf5c-c005-9b674c20cdef}" description="Railway track-vehicle in-plane dynamics in closed form: an infinite Euler-Bernoulli beam on a damped Winkler foundation carrying a two-axle vehicle at constant speed (z positive down, SI units)" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackVehicle" guid="{8cbef5a0-0a92-4b88-8971-56a8bee9a6e5}" description="Railway track-vehicle in-plane dynamics in closed form: an infinite Euler-Bernoulli beam on a damped Winkler foundation carrying a two-axle vehicle at constant speed (z positive down, SI units)" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackVehicle" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -402,7 +402,7 @@
     <ScalarVariable name="geometry.sine.start" valueReference="103" description="start of a sinusoid r = amplitude sin(2 pi (x - start) / wavelength), track coordinate of contact1.x, -1e6 to 1e6 m" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="20"/>
     </ScalarVariable>
-    <ScalarVariable name="geometry.sine.end" valueReference="104" description="end of the sinusoid, -1e6 to 1e6 m (after its start, at most 1e5 wavelengths)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="geometry.sine.end" valueReference="104" description="end of the sinusoid, -1e6 to 1e6 m (after its start, at most 1000 wavelengths)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" min="-1000000" max="1000000" start="120"/>
     </ScalarVariable>
     <ScalarVariable name="geometry.sine.wavelength" valueReference="105" description="wavelength of the sinusoid, 1e-3 to 1e4 m" causality="parameter" variability="fixed" initial="exact">

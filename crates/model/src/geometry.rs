@@ -24,6 +24,9 @@ use crate::forced::stepper::{ForcedModel, ForcedState, InputVector, Inputs};
 /// Pieces per period of a cosine dip or sinusoid.
 pub const PIECES_PER_WAVE: usize = 64;
 
+/// The most wavelengths a built-in sinusoid may have.
+pub const MAX_WAVES: f64 = 1e3;
+
 /// The largest irregularity a profile may hold [m] (a tenth of a metre: far beyond any track
 /// defect; larger values are a unit error).
 pub const R_LIMIT: f64 = 0.1;
@@ -173,9 +176,11 @@ impl Profile {
         positive(&format!("{name}.wavelength"), wavelength, "m")?;
         bounded(&format!("{name}.amplitude"), amplitude)?;
         let waves = (end - start) / wavelength;
-        if waves > 1e5 {
+        // 64 pieces a wavelength: 1e3 wavelengths are 64,000 pieces, built in about 20 ms at
+        // initialisation (1e5 took 2.2 s and 300 MB, 10.8 s summed with a dip).
+        if waves > MAX_WAVES {
             return refuse(format!(
-                "{name}: {waves:.3e} wavelengths from {name}.start to {name}.end: at most 1e5 (a shorter stretch or a longer {name}.wavelength)"
+                "{name}: {waves:.3e} wavelengths from {name}.start to {name}.end: at most {MAX_WAVES} (a shorter stretch or a longer {name}.wavelength; longer stretches as a measured profile, geometry.file)"
             ));
         }
         let k = 2.0 * std::f64::consts::PI / wavelength;
@@ -561,7 +566,7 @@ pub const PARAMETERS: [FeatureParameter; 10] = [
         name: "geometry.sine.end",
         unit: "m",
         display_unit: None,
-        description: "end of the sinusoid, -1e6 to 1e6 m (after its start, at most 1e5 wavelengths)",
+        description: "end of the sinusoid, -1e6 to 1e6 m (after its start, at most 1000 wavelengths)",
         range: (-1e6, 1e6),
         get: |f| f.sine_end,
         set: |f, x| f.sine_end = x,
@@ -833,6 +838,18 @@ mod tests {
             e.contains("geometry.sine.end = 0 m") && e.contains("after"),
             "{e}"
         );
+        // At most MAX_WAVES wavelengths (64 pieces each): 1000 of 10 m accepted, 1001 refused.
+        f.sine_start = 0.0;
+        f.sine_wavelength = 10.0;
+        f.sine_end = 1e4;
+        assert!(f.profile().unwrap().pieces().len() >= 64_000);
+        f.sine_end = 1.001e4;
+        let e = f.profile().unwrap_err().to_string();
+        assert!(
+            e.contains("at most 1000") && e.contains("geometry.file"),
+            "{e}"
+        );
+        f.sine_start = 20.0;
         f.sine_end = f64::NAN;
         let e = f.profile().unwrap_err().to_string();
         assert!(e.contains("geometry.sine.end") && e.contains("1e6"), "{e}");
