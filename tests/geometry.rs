@@ -127,3 +127,83 @@ fn a_dipped_joint_is_independent_of_the_step() {
         "exact whatever the step: {worst} of {peak}"
     );
 }
+
+/// A harmonic input stepped in closed form (`step_harmonic`, the wheels' out-of-roundness)
+/// against the cubic step through its Taylor cubics on 2,000 stretches of a 20 ms step
+/// (20,000 for the fast harmonic): every modal amplitude to 1e-9 of the largest (measured
+/// 2.7e-15 at omega = 40, 1.1e-11 at 600; with 2,000 stretches at 3000, 6.8e-9: 625 times the
+/// 600's, the reference's (omega h_s)^4 error), from a state not at rest; and over a long
+/// step (2 s) the closed form stays finite and equals twenty steps of 0.1 s.
+#[test]
+fn a_harmonic_step_is_the_limit_of_cubic_stretches() {
+    use num_complex::Complex64 as C64;
+    let p = Params::default();
+    let forced = ForcedResponse::new(&p, 0.0, false).expect("forced model");
+    let m = &forced.model;
+    let mut start = m.quiet();
+    let mut held: Inputs = Inputs::default();
+    held.u[Input::CarbodyF.index()] = 5e3;
+    for _ in 0..20 {
+        m.step(&mut start, &mut held, 1e-3);
+    }
+    let i = Input::Irregularity1.index();
+    let (a, phase) = (1e-5, 0.6);
+    for omega in [40.0, 600.0, 3000.0] {
+        let h = 20e-3;
+        // The state's own decay over the step, then the harmonic's drive added.
+        let mut exact = start.clone();
+        m.step_cubic(&mut exact, &[[0.0; 4]; INPUTS], h)
+            .expect("finite");
+        m.step_harmonic(&mut exact, i, C64::from_polar(a, phase), omega, h)
+            .expect("finite");
+        let n = if omega > 1e3 { 20_000 } else { 2000 };
+        let hs = h / n as f64;
+        let mut stretched = start.clone();
+        for k in 0..n {
+            let t = k as f64 * hs;
+            let x = omega * t + phase;
+            let mut c = [[0.0; 4]; INPUTS];
+            c[i] = [
+                a * x.sin(),
+                a * omega * x.cos(),
+                -a * omega.powi(2) * x.sin() / 2.0,
+                -a * omega.powi(3) * x.cos() / 6.0,
+            ];
+            m.step_cubic(&mut stretched, &c, hs).expect("finite");
+        }
+        let top = (0..exact.modes())
+            .map(|k| exact.zeta(k).norm())
+            .fold(0.0, f64::max);
+        let worst = (0..exact.modes())
+            .map(|k| (exact.zeta(k) - stretched.zeta(k)).norm())
+            .fold(0.0, f64::max);
+        println!("omega {omega}: {worst:.3e} of {top:.3e}");
+        assert!(worst < 1e-9 * top, "omega {omega}: {worst:e} of {top:e}");
+    }
+    // A long step: the fast modes' e^{lambda h} underflow, nothing overflows.
+    let omega = 600.0;
+    let mut long = start.clone();
+    m.step_cubic(&mut long, &[[0.0; 4]; INPUTS], 2.0)
+        .expect("finite");
+    m.step_harmonic(&mut long, i, C64::from_polar(a, phase), omega, 2.0)
+        .expect("finite");
+    let mut steps = start.clone();
+    for k in 0..20 {
+        let amp = C64::from_polar(a, phase + omega * 0.1 * k as f64);
+        // The rest of the state decays on its own: step it with zero inputs first.
+        m.step_cubic(&mut steps, &[[0.0; 4]; INPUTS], 0.1)
+            .expect("finite");
+        m.step_harmonic(&mut steps, i, amp, omega, 0.1)
+            .expect("finite");
+    }
+    let top = (0..long.modes())
+        .map(|k| long.zeta(k).norm())
+        .fold(0.0, f64::max);
+    let worst = (0..long.modes())
+        .map(|k| (long.zeta(k) - steps.zeta(k)).norm())
+        .fold(0.0, f64::max);
+    assert!(
+        worst < 1e-9 * top && top.is_finite(),
+        "{worst:e} of {top:e}"
+    );
+}

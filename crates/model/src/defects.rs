@@ -10,8 +10,9 @@
 //! - The out-of-roundness of order n is r(s) = amplitude sin(n s / R + phase): n wavelengths
 //!   per revolution (n = 1 an eccentricity, higher orders polygonisation).
 //!
-//! One revolution is held as a [`Profile`] on [0, 2 pi R): the flat's and the harmonic's cubic
-//! Hermite pieces (64 per wavelength, like the track's dip and sinusoid), summed.
+//! The flat's revolution is held as a [`Profile`] on [0, 2 pi R) of 64 cubic Hermite pieces
+//! (like the track's dip); the out-of-roundness in closed form, its drive of the forced
+//! response integrated exactly over any step.
 
 use crate::error::ModelError;
 use crate::geometry::{Profile, PIECES_PER_WAVE};
@@ -174,40 +175,56 @@ impl Defect {
         if self.is_absent() {
             return Ok(None);
         }
-        let mut parts = Vec::new();
-        if self.flat_depth != 0.0 {
+        let one = if self.flat_depth != 0.0 {
             let (d, l) = (self.flat_depth, self.flat_length);
-            parts.push(Profile::hermite(0.0, l, PIECES_PER_WAVE, |s| {
+            Profile::hermite(0.0, l, PIECES_PER_WAVE, |s| {
                 let a = TAU * s / l;
                 [0.5 * d * (1.0 - a.cos()), 0.5 * d * TAU / l * a.sin()]
-            }));
-        }
-        if self.oor_amplitude != 0.0 {
-            let (a, n, phase) = (self.oor_amplitude, self.oor_order, self.oor_phase);
-            let (r, start) = (self.radius, self.flat_start);
-            // About the revolution's start: s = x + flat.start.
-            let pieces = PIECES_PER_WAVE * n as usize;
-            parts.push(Profile::hermite(0.0, circumference, pieces, |x| {
-                let angle = n * (x + start) / r + phase;
-                [a * angle.sin(), a * n / r * angle.cos()]
-            }));
-        }
-        let one = if parts.len() == 1 {
-            parts.remove(0)
+            })
         } else {
-            Profile::sum(&parts)
+            Profile::flat()
         };
-        Ok(Some(WheelDefect::new(one, circumference, self.flat_start)))
+        let mut defect = WheelDefect::new(one, circumference, self.flat_start);
+        if self.oor_amplitude != 0.0 {
+            defect.harmonic = Some(Harmonic {
+                amplitude: self.oor_amplitude,
+                wavenumber: self.oor_order / self.radius,
+                phase: self.oor_phase,
+            });
+        }
+        Ok(Some(defect))
     }
 }
 
-/// A wheel's defect as the contact sees it: one revolution `one` on [0, circumference),
-/// repeated, its s = 0 at rolled distance `start`.
+/// The out-of-roundness: r(s) = amplitude sin(wavenumber s + phase) of the rolled distance s.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Harmonic {
+    pub amplitude: f64,
+    /// n / R [1/m].
+    pub wavenumber: f64,
+    pub phase: f64,
+}
+
+impl Harmonic {
+    /// r and dr/ds at rolled distance s.
+    pub fn value(&self, s: f64) -> [f64; 2] {
+        let angle = self.wavenumber * s + self.phase;
+        [
+            self.amplitude * angle.sin(),
+            self.amplitude * self.wavenumber * angle.cos(),
+        ]
+    }
+}
+
+/// A wheel's defect as the contact sees it: one revolution `one` on [0, circumference) (the
+/// flat's pieces), repeated, its s = 0 at rolled distance `start`, and the out-of-roundness
+/// in closed form (stepped exactly by [`crate::forced::stepper::ForcedModel::step_harmonic`]).
 #[derive(Debug, Clone, PartialEq)]
 pub struct WheelDefect {
     one: Profile,
     circumference: f64,
     start: f64,
+    pub harmonic: Option<Harmonic>,
     /// The revolution's breakpoints, sorted, in [0, circumference].
     breakpoints: Vec<f64>,
 }
@@ -222,6 +239,7 @@ impl WheelDefect {
             one,
             circumference,
             start,
+            harmonic: None,
             breakpoints,
         }
     }
@@ -237,13 +255,22 @@ impl WheelDefect {
         }
     }
 
-    /// r and dr/ds at rolled distance s.
+    /// r and dr/ds at rolled distance s: the flat's and the harmonic's.
     pub fn value(&self, s: f64) -> [f64; 2] {
-        self.one.value(self.fold(s).1)
+        let [mut r, mut slope] = self.one.value(self.fold(s).1);
+        if let Some(h) = &self.harmonic {
+            let [a, b] = h.value(s);
+            r += a;
+            slope += b;
+        }
+        [r, slope]
     }
 
     /// The rolled distances in (s0, s1) at which a breakpoint meets the rail, in order.
     pub fn crossings(&self, s0: f64, s1: f64, out: &mut Vec<f64>) {
+        if self.breakpoints.is_empty() {
+            return;
+        }
         let (first, _) = self.fold(s0);
         let (last, _) = self.fold(s1);
         let mut m = first;
@@ -259,16 +286,20 @@ impl WheelDefect {
         }
     }
 
-    /// The cubic of the piece holding rolled distance `inside`, expanded about s (as
-    /// [`Profile::local`]).
+    /// The cubic of the flat's piece holding rolled distance `inside`, expanded about s (as
+    /// [`Profile::local`]; the harmonic is stepped on its own).
     pub fn local(&self, s: f64, inside: f64) -> [f64; 4] {
         let (m, x) = self.fold(inside);
         let base = self.start + m * self.circumference;
         self.one.local(s - base, x)
     }
 
-    /// Whether any piece meets the rail while the wheel rolls from s0 to s1.
+    /// Whether any piece meets the rail while the wheel rolls from s0 to s1 (always, with an
+    /// out-of-roundness).
     pub fn touches(&self, s0: f64, s1: f64) -> bool {
+        if self.harmonic.is_some() {
+            return true;
+        }
         let (Some(a), Some(b)) = (self.breakpoints.first(), self.breakpoints.last()) else {
             return false;
         };
@@ -333,8 +364,7 @@ mod tests {
         assert!(d.touches(1.06, 1.0 + c + 0.001));
     }
 
-    /// Out-of-roundness of order 3: the closed form, continuous across the revolution's end,
-    /// with its phase at rolled distance 0.
+    /// Out-of-roundness of order 3: the closed form, with its phase at rolled distance 0.
     #[test]
     fn an_out_of_roundness_is_its_harmonic() {
         let d = Defect {
@@ -347,15 +377,11 @@ mod tests {
         .build("wheelset2")
         .unwrap()
         .unwrap();
-        let bound = 1e-4 * (TAU / 64.0f64).powi(4) / 384.0;
         for k in 0..10_000 {
             let s = -5.0 + 10.0 * k as f64 / 10_000.0;
             let exact = 1e-4 * (3.0 * s / 0.46 + 0.7).sin();
             let got = d.value(s)[0];
-            assert!(
-                (got - exact).abs() < 1.01 * bound,
-                "at {s}: {got} against {exact}"
-            );
+            assert!((got - exact).abs() < 1e-17, "at {s}: {got} against {exact}");
         }
     }
 

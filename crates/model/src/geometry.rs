@@ -17,6 +17,8 @@
 
 use std::fmt;
 
+use num_complex::Complex64 as C64;
+
 use crate::defects::WheelDefect;
 use crate::error::ModelError;
 use crate::forced::stepper::{ForcedModel, ForcedState, InputVector, Inputs};
@@ -727,6 +729,15 @@ impl WheelPath {
                 ci[1] += u_dot[i];
             }
             model.step_cubic(&mut next, &c, b - a)?;
+        }
+        // Each wheel's out-of-roundness over the whole step, in closed form.
+        for (j, d) in self.defects.iter().enumerate() {
+            if let Some(hm) = d.as_ref().and_then(|d| d.harmonic) {
+                let omega = hm.wavenumber * self.v;
+                let at_start = hm.wavenumber * self.v * t + hm.phase;
+                let amp = C64::from_polar(hm.amplitude, at_start);
+                model.step_harmonic(&mut next, self.input[j], amp, omega, h)?;
+            }
         }
         *s = next;
         Ok(())

@@ -583,6 +583,58 @@ impl ForcedModel {
         Ok(())
     }
 
+    /// Steps the modal amplitudes of a harmonic input alone, exactly: input `input` is
+    /// u(t_0 + tau) = Im(amp e^{i omega tau}) over the step (the others zero), added to what
+    /// the state already holds (the model is linear: the caller steps the rest of the inputs
+    /// first, from the same t_0):
+    ///
+    /// ```text
+    /// zeta_k += beta_k,i (amp I(omega) - conj(amp) I(-omega)) / 2i,
+    /// I(omega) = int_0^h e^{lambda_k (h - tau)} e^{i omega tau} dtau
+    ///          = (e^{i omega h} - e^{lambda_k h}) / (i omega - lambda_k)
+    /// ```
+    ///
+    /// (by h e^{lambda_k h} phi_1((i omega - lambda_k) h) where abs((i omega - lambda_k) h) < 1,
+    /// the difference quotient otherwise: no cancellation in either, and no overflow of
+    /// e^{-lambda h} for fast modes over long steps). An error (the state unchanged) where an
+    /// amplitude would leave the floating-point range.
+    pub fn step_harmonic(
+        &self,
+        s: &mut ForcedState,
+        input: usize,
+        amp: C64,
+        omega: f64,
+        h: f64,
+    ) -> Result<(), ModelError> {
+        assert!(input < self.inputs, "input {input} of {}", self.inputs);
+        let i_omega = C64::new(0.0, omega);
+        let integral = |lam: C64, w: C64| {
+            let z = (w - lam) * h;
+            if z.norm_sqr() < 1.0 {
+                h * (lam * h).exp() * phi1(z)
+            } else {
+                ((w * h).exp() - (lam * h).exp()) / (w - lam)
+            }
+        };
+        let mut next = Vec::with_capacity(s.n);
+        for (k, lam) in self.lambda.iter().enumerate() {
+            let drive = (amp * integral(*lam, i_omega) - amp.conj() * integral(*lam, -i_omega))
+                / C64::new(0.0, 2.0);
+            let z = s.zeta(k) + self.beta[k * self.inputs + input] * drive;
+            let representable = z.norm() < 1e300; // false for NaN too
+            if !representable {
+                return Err(ModelError::ForcedOverflow { lambda: *lam });
+            }
+            next.push(z);
+        }
+        for (k, z) in next.into_iter().enumerate() {
+            s.zr[k] = z.re;
+            s.zi[k] = z.im;
+        }
+        s.at_rest = false;
+        Ok(())
+    }
+
     /// The feed-through of the inputs and their rates to output `o`.
     fn feed<U: InputVector>(&self, inputs: &Inputs<U>, o: usize) -> f64 {
         let (u, u_dot) = (inputs.u.as_ref(), inputs.u_dot.as_ref());
