@@ -557,10 +557,9 @@ impl ForcedModel {
         h: f64,
     ) -> Result<(), ModelError> {
         assert_eq!(c.len(), self.inputs, "one cubic per input");
-        let mut next = Vec::with_capacity(s.n);
-        for (k, lam) in self.lambda.iter().enumerate() {
+        self.advance(s, |k, lam, zeta| {
             let phi = phi_sequence(lam * h);
-            let mut z = phi[0] * s.zeta(k);
+            let mut z = phi[0] * zeta;
             let mut scale = h;
             for (n, phi_n) in phi[1..].iter().enumerate() {
                 let drive: C64 = (0..self.inputs)
@@ -569,18 +568,8 @@ impl ForcedModel {
                 z += scale * phi_n * drive;
                 scale *= h * (n + 1) as f64;
             }
-            let representable = z.norm() < 1e300; // false for NaN too
-            if !representable {
-                return Err(ModelError::ForcedOverflow { lambda: *lam });
-            }
-            next.push(z);
-        }
-        for (k, z) in next.into_iter().enumerate() {
-            s.zr[k] = z.re;
-            s.zi[k] = z.im;
-        }
-        s.at_rest = false;
-        Ok(())
+            z
+        })
     }
 
     /// Steps the modal amplitudes of a harmonic input alone, exactly: input `input` is
@@ -616,18 +605,30 @@ impl ForcedModel {
                 ((w * h).exp() - (lam * h).exp()) / (w - lam)
             }
         };
-        let mut next = Vec::with_capacity(s.n);
-        for (k, lam) in self.lambda.iter().enumerate() {
-            let drive = (amp * integral(*lam, i_omega) - amp.conj() * integral(*lam, -i_omega))
+        self.advance(s, |k, lam, zeta| {
+            let drive = (amp * integral(lam, i_omega) - amp.conj() * integral(lam, -i_omega))
                 / C64::new(0.0, 2.0);
-            let z = s.zeta(k) + self.beta[k * self.inputs + input] * drive;
+            zeta + self.beta[k * self.inputs + input] * drive
+        })
+    }
+
+    /// Each mode's new amplitude `next(k, lambda_k, zeta_k)`, committed only if every one is
+    /// representable (else the state is unchanged and the error names the mode).
+    fn advance(
+        &self,
+        s: &mut ForcedState,
+        next: impl Fn(usize, C64, C64) -> C64,
+    ) -> Result<(), ModelError> {
+        let mut out = Vec::with_capacity(s.n);
+        for (k, lam) in self.lambda.iter().enumerate() {
+            let z = next(k, *lam, s.zeta(k));
             let representable = z.norm() < 1e300; // false for NaN too
             if !representable {
                 return Err(ModelError::ForcedOverflow { lambda: *lam });
             }
-            next.push(z);
+            out.push(z);
         }
-        for (k, z) in next.into_iter().enumerate() {
+        for (k, z) in out.into_iter().enumerate() {
             s.zr[k] = z.re;
             s.zi[k] = z.im;
         }
