@@ -132,17 +132,24 @@ fn the_wagon_on_a_layered_track_has_every_zero_counted() {
     }
 }
 
-/// What does not have the layers yet says so instead of answering for a Winkler track: the
-/// finite-element reference.
+/// What does not have the layers says so instead of answering for a Winkler track: the
+/// finite element's start from the closed form's rail field alone (the layers' fields are not
+/// in it; the layered runs start from the finite element's own static state,
+/// tests/fe_layered.rs).
 #[test]
 fn what_lacks_the_layers_refuses_them_by_name() {
-    use trackvehicle_reference::{FeConfig, FeStatics, FeTrain};
+    use trackvehicle_model::InitialOffsets;
+    use trackvehicle_reference::fe::{simulate, FeStart, SmoothRail};
+    use trackvehicle_reference::FeConfig;
     let p = on(Layers::typical_three_layer(), 30.0);
-    let e = match FeStatics::new(&p, &FeTrain::wagon(&p), &FeConfig::default()) {
-        Ok(_) => panic!("the finite elements took a layered foundation"),
+    let start = FeStart::StaticRail {
+        initial: InitialOffsets::default(),
+    };
+    let e = match simulate(&p, &FeConfig::default(), start, &SmoothRail) {
+        Ok(_) => panic!("the finite elements started a layered track from a rail field alone"),
         Err(e) => e.to_string(),
     };
-    assert!(e.contains("layered foundation"), "{e}");
+    assert!(e.contains("layered"), "{e}");
 }
 
 /// The stepped model's frequency responses against the exact ones (the Green's function of the

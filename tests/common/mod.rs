@@ -2,6 +2,7 @@
 #![allow(dead_code)]
 
 pub mod c_api;
+pub mod dip;
 
 use serde_json::Value;
 use trackvehicle::model::params::{Contact, Track, Vehicle};

@@ -56,13 +56,19 @@ impl SymBand {
     /// Replaces row and column i by those of the identity: a clamped degree of freedom, whose
     /// equation becomes x_i = rhs_i.
     pub fn clamp(&mut self, i: usize) {
+        self.clamp_to(i, 1.0);
+    }
+
+    /// Zeroes row and column i but for the diagonal entry, set to `diagonal` (0 for the
+    /// damping of a clamped degree of freedom).
+    pub fn clamp_to(&mut self, i: usize, diagonal: f64) {
         for k in 0..=self.b {
             *self.at_mut(i, k) = 0.0;
             if i + k < self.n {
                 *self.at_mut(i + k, k) = 0.0;
             }
         }
-        *self.at_mut(i, 0) = 1.0;
+        *self.at_mut(i, 0) = diagonal;
     }
 
     /// alpha A + beta B for matrices of the same shape.

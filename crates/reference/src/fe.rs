@@ -120,6 +120,10 @@ pub struct FeConfig {
     /// the O(h^3) pulsating error of a point load inside an element. Default false: the plain
     /// Hermite element, the wheel acting through N(x_i) alone.
     pub interior_flexibility: bool,
+    /// Discrete sleepers at this spacing [m] (`track.rs`): the foundation concentrated at
+    /// x = n d, d a multiple of `element_length`. Default `None`: smeared along the track, as
+    /// in the closed form.
+    pub sleepers: Option<f64>,
 }
 
 impl Default for FeConfig {
@@ -133,6 +137,7 @@ impl Default for FeConfig {
             output_every: 1,
             richardson: false,
             interior_flexibility: false,
+            sleepers: None,
         }
     }
 }

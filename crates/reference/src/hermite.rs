@@ -22,9 +22,7 @@
 //! static flexibility under the load is then O(h^4) for every r (measured in
 //! docs/fe-validation-section.md).
 
-use super::banded::{Band, SymBand};
 use super::fe::{FeConfig, FeError};
-use trackvehicle_model::Params;
 
 /// Largest mesh accepted (1e7 elements: 2e7 DOFs, about 1 GB of work vectors).
 pub(super) const MAX_ELEMENTS: usize = 10_000_000;
@@ -38,13 +36,22 @@ pub struct Mesh {
     pub h: f64,
     /// Number of elements.
     pub elements: usize,
+    /// Degrees of freedom per node: the rail's z and z_x first, then the foundation's
+    /// (`track.rs`); 2 on the Winkler layer.
+    pub node_dofs: usize,
 }
 
 impl Mesh {
     /// The beam from `margin_behind` behind the rearmost contact at t = 0 (train position
     /// `rear`) to `margin_ahead` ahead of the leading one (`front`) at t_end at speed `v`, in
-    /// whole elements; at most [`MAX_ELEMENTS`].
-    pub(super) fn new(front: f64, rear: f64, v: f64, cfg: &FeConfig) -> Result<Mesh, FeError> {
+    /// whole elements; at most [`MAX_ELEMENTS`]; `node_dofs` degrees of freedom per node.
+    pub(super) fn new(
+        front: f64,
+        rear: f64,
+        v: f64,
+        cfg: &FeConfig,
+        node_dofs: usize,
+    ) -> Result<Mesh, FeError> {
         let h = cfg.element_length;
         let x_min = ((rear - cfg.margin_behind) / h).floor() * h;
         let x_end = v * cfg.t_end + front + cfg.margin_ahead;
@@ -61,6 +68,7 @@ impl Mesh {
             x_min,
             h,
             elements: elements as usize,
+            node_dofs,
         })
     }
 
@@ -73,9 +81,14 @@ impl Mesh {
         self.x_min + j as f64 * self.h
     }
 
-    /// Degrees of freedom, clamped ones included: (z, z_x) at every node.
+    /// Degrees of freedom, clamped ones included: `node_dofs` at every node.
     pub fn dofs(&self) -> usize {
-        2 * (self.elements + 1)
+        self.node_dofs * (self.elements + 1)
+    }
+
+    /// The DOF of the rail's z at node j (z_x is the next one).
+    pub fn rail_dof(&self, j: usize) -> usize {
+        self.node_dofs * j
     }
 
     /// The Hermite shape functions at x and their x-derivatives, on an element that is not an
@@ -93,8 +106,14 @@ impl Mesh {
         }
         let r = u - e;
         let (n, dn) = shape(r, self.h);
+        let first = self.node_dofs * e as usize;
         Ok(ContactVector {
-            first: 2 * e as usize,
+            dofs: [
+                first,
+                first + 1,
+                first + self.node_dofs,
+                first + self.node_dofs + 1,
+            ],
             r,
             n,
             dn,
@@ -125,7 +144,8 @@ fn shape(r: f64, h: f64) -> ([f64; 4], [f64; 4]) {
 /// N(x_i) and N'(x_i) on the four DOFs of the element holding contact point i.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub(super) struct ContactVector {
-    first: usize,
+    /// The rail's z and z_x at the element's two nodes.
+    dofs: [usize; 4],
     /// Local coordinate (x_i - x_e) / h in [0, 1).
     r: f64,
     n: [f64; 4],
@@ -135,17 +155,17 @@ pub(super) struct ContactVector {
 impl ContactVector {
     /// z(x_i) = N . d.
     pub(super) fn value(&self, d: &[f64]) -> f64 {
-        (0..4).map(|k| self.n[k] * d[self.first + k]).sum()
+        (0..4).map(|k| self.n[k] * d[self.dofs[k]]).sum()
     }
 
     /// z_x(x_i) = N' . d.
     pub(super) fn slope(&self, d: &[f64]) -> f64 {
-        (0..4).map(|k| self.dn[k] * d[self.first + k]).sum()
+        (0..4).map(|k| self.dn[k] * d[self.dofs[k]]).sum()
     }
 
-    /// The first of the element's four global DOFs.
-    pub(super) fn first(&self) -> usize {
-        self.first
+    /// The element's four global rail DOFs.
+    pub(super) fn dofs(&self) -> &[usize; 4] {
+        &self.dofs
     }
 
     /// N on the element's four DOFs.
@@ -156,7 +176,7 @@ impl ContactVector {
     /// out += f N.
     pub(super) fn scatter(&self, f: f64, out: &mut [f64]) {
         for k in 0..4 {
-            out[self.first + k] += f * self.n[k];
+            out[self.dofs[k]] += f * self.n[k];
         }
     }
 
@@ -171,7 +191,7 @@ impl ContactVector {
 /// Consistent mass M_e / (rho A) and bending stiffness K_e / (E I) of the Hermite element of
 /// length h (e.g. Przemieniecki, Theory of Matrix Structural Analysis, ch. 5): the integrals
 /// of N^T N and N''^T N''.
-fn element_matrices(h: f64) -> ([[f64; 4]; 4], [[f64; 4]; 4]) {
+pub(super) fn element_matrices(h: f64) -> ([[f64; 4]; 4], [[f64; 4]; 4]) {
     let (m, k, h2) = (h / 420.0, 1.0 / (h * h * h), h * h);
     let me = [
         [156.0, 22.0 * h, 54.0, -13.0 * h],
@@ -191,33 +211,10 @@ fn element_matrices(h: f64) -> ([[f64; 4]; 4], [[f64; 4]; 4]) {
     )
 }
 
-/// The global consistent mass and bending stiffness, both ends clamped (the clamped DOFs'
-/// rows and columns replaced by the identity's).
-pub(super) fn assemble(p: &Params, mesh: &Mesh) -> (SymBand, SymBand) {
-    let (me, ke) = element_matrices(mesh.h);
-    let (m0, k0) = (p.rho_a(), p.ei());
-    let n = mesh.dofs();
-    let (mut mass, mut bending) = (SymBand::zeros(n, 3), SymBand::zeros(n, 3));
-    for e in 0..mesh.elements {
-        for a in 0..4 {
-            // Lower triangle only: `add` stores both triangles in one entry.
-            for b in 0..=a {
-                mass.add(2 * e + a, 2 * e + b, m0 * me[a][b]);
-                bending.add(2 * e + a, 2 * e + b, k0 * ke[a][b]);
-            }
-        }
-    }
-    for dof in [0, 1, n - 2, n - 1] {
-        mass.clamp(dof);
-        bending.clamp(dof);
-    }
-    (mass, bending)
-}
-
 /// The element's convection and geometric matrices per unit coefficient, D_e = int N^T N' dx
 /// (row a the test function N_a, column b the trial N_b) and G_e = int N'^T N' dx, by 3-point
 /// Gauss-Legendre quadrature, exact for their integrands of degree 5 and 4.
-fn moving_frame_matrices(h: f64) -> ([[f64; 4]; 4], [[f64; 4]; 4]) {
+pub(super) fn moving_frame_matrices(h: f64) -> ([[f64; 4]; 4], [[f64; 4]; 4]) {
     let c = 0.5 * (0.6f64).sqrt();
     let points = [
         (0.5 - c, 5.0 / 18.0),
@@ -237,41 +234,6 @@ fn moving_frame_matrices(h: f64) -> ([[f64; 4]; 4], [[f64; 4]; 4]) {
     (de, ge)
 }
 
-/// The moving-frame static operator of the rail and the convection matrix, on the same mesh.
-///
-/// In the frame xi = x - v t moving with the train, a steady rail u(xi) (z(x, t) = u(x - v t),
-/// so z_t = -v u', z_tt = v^2 u'') satisfies
-/// `E I u'''' + rho A v^2 u'' - k v u' + s u = sum_j delta(xi - xi_j) F_j`; Galerkin with the
-/// Hermite cubics (ends clamped) gives `A d = sum_j N(xi_j) F_j` with
-/// A = E I K_b + s M_1 - rho A v^2 G - k v D (M_1 = int N^T N, G and D of
-/// [`moving_frame_matrices`]). A is nonsymmetric (D is, up to the clamped ends' boundary terms,
-/// antisymmetric); its symmetric part E I K_b + s M_1 - rho A v^2 G is positive definite below
-/// the critical velocity. The clamped DOFs' rows and columns of A are the identity's. D is
-/// returned per unit coefficient, without clamping.
-pub(super) fn assemble_steady(p: &Params, mesh: &Mesh) -> (Band, Band) {
-    let (me, ke) = element_matrices(mesh.h);
-    let (de, ge) = moving_frame_matrices(mesh.h);
-    let (ei, s, v) = (p.ei(), p.track.s, p.v);
-    let (tension, convection) = (p.rho_a() * v * v, p.track.k * v);
-    let n = mesh.dofs();
-    let (mut a, mut d) = (Band::zeros(n, 3), Band::zeros(n, 3));
-    for e in 0..mesh.elements {
-        for i in 0..4 {
-            for j in 0..4 {
-                let (row, col) = (2 * e + i, 2 * e + j);
-                let value =
-                    ei * ke[i][j] + s * me[i][j] - tension * ge[i][j] - convection * de[i][j];
-                a.add(row, col, value);
-                d.add(row, col, de[i][j]);
-            }
-        }
-    }
-    for dof in [0, 1, n - 2, n - 1] {
-        a.clamp(dof);
-    }
-    (a, d)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -281,6 +243,7 @@ mod tests {
             x_min: -1.0,
             h: 0.25,
             elements: 12,
+            node_dofs: 2,
         }
     }
 

@@ -6,6 +6,8 @@
 //!   [`simulate_train`] (the wagon runs through it);
 //! - `statics`: a train's static state on the finite-element rail ([`FeStatics`]);
 //! - `hermite`: the mesh, the Hermite cubic element and its interior flexibility;
+//! - `track`: the rail's foundation (Winkler, layered, smeared or on discrete sleepers) and the
+//!   global matrices;
 //! - `solver`: the trapezoidal-rule stepper ([`FeSolver`]);
 //! - `banded`: banded matrices, the Cholesky factor of symmetric ones and the LU of others;
 //! - `scenarios`: the forced-response references, a cosine dip ([`cosine_dip`],
@@ -22,6 +24,7 @@ mod hermite;
 pub mod scenarios;
 mod solver;
 mod statics;
+mod track;
 pub mod train;
 
 pub use fe::{simulate, FeConfig, FeError, FeSample, FeSeries, FeStart, Irregularity, SmoothRail};

@@ -28,8 +28,9 @@ use nalgebra::{DMatrix, DVector};
 
 use super::banded::{BandCholesky, NotPositiveDefinite, SymBand};
 use super::fe::{FeConfig, FeError, Irregularity};
-use super::hermite::{assemble, ContactVector, Mesh};
+use super::hermite::{ContactVector, Mesh};
 use super::statics::FeStatics;
+use super::track::{assemble, Damping, TrackModel};
 use super::train::{FeTrain, TrainSample, TrainStart};
 use trackvehicle_model::Params;
 
@@ -45,13 +46,13 @@ pub struct FeSolver<'a> {
     /// (s_H, k_H) of each wheel.
     contact: Vec<(f64, f64)>,
     v: f64,
-    /// M and K = K_b + (s / rho A) M (clamped rows identity), and the factored effective
-    /// matrix K + (2/dt) C + (4/dt^2) M.
+    /// M, K (on the Winkler layer K_b + (s / rho A) M) and C of the rail on its foundation
+    /// (`track.rs`; clamped rows identity), and the factored effective matrix
+    /// K + (2/dt) C + (4/dt^2) M.
     mass: SymBand,
     stiffness: SymBand,
+    damping: Damping,
     keff: BandCholesky,
-    /// 4/dt + k / (rho A): the beam's history is M (mass_rate d' + d'') - K d.
-    mass_rate: f64,
     mv: DMatrix<f64>,
     cv: DMatrix<f64>,
     kv: DMatrix<f64>,
@@ -92,17 +93,26 @@ impl<'a> FeSolver<'a> {
         irregularity: &'a dyn Irregularity,
     ) -> Result<FeSolver<'a>, FeError> {
         p.validate()?;
-        winkler_only(p)?;
         cfg.validate()?;
         train.validate()?;
-        let mesh = train.mesh(p, cfg)?;
-        let (mass, bending) = assemble(p, &mesh);
-        let c = p.track.k / p.rho_a();
-        let stiffness = SymBand::combine(1.0, &bending, p.track.s / p.rho_a(), &mass);
+        let track = TrackModel::new(p, cfg)?;
+        let mesh = train.mesh(p, cfg, &track)?;
+        let m = assemble(&track, &mesh);
+        let (mass, stiffness) = (m.mass, m.stiffness);
         let dt = cfg.dt;
-        let keff = SymBand::combine(1.0, &stiffness, 4.0 / (dt * dt) + 2.0 * c / dt, &mass)
-            .cholesky()
-            .map_err(|e| spd_error("effective beam", e))?;
+        let keff = match &m.damping {
+            Damping::Proportional(c) => {
+                SymBand::combine(1.0, &stiffness, 4.0 / (dt * dt) + 2.0 * c / dt, &mass)
+            }
+            Damping::Matrix(c) => SymBand::combine(
+                1.0,
+                &SymBand::combine(1.0, &stiffness, 2.0 / dt, c),
+                4.0 / (dt * dt),
+                &mass,
+            ),
+        }
+        .cholesky()
+        .map_err(|e| spd_error("effective beam", e))?;
 
         let (mv, cv, kv) = (&train.mass, &train.damping, &train.stiffness);
         let keff_v = kv + (2.0 / dt) * cv + (4.0 / (dt * dt)) * mv;
@@ -120,7 +130,7 @@ impl<'a> FeSolver<'a> {
             0.0
         };
         let (d, vd, y, vy, end_deflection) =
-            initial_state(p, train, &mesh, cfg, start, irregularity)?;
+            initial_state(p, train, &mesh, &track, cfg, start, irregularity)?;
         let n = mesh.dofs();
         let wheels = train.wheel_x.len();
         let contacts = (0..wheels)
@@ -138,8 +148,8 @@ impl<'a> FeSolver<'a> {
             v: p.v,
             mass,
             stiffness,
+            damping: m.damping,
             keff,
-            mass_rate: 4.0 / dt + c,
             mv: mv.clone(),
             cv: cv.clone(),
             kv: kv.clone(),
@@ -162,14 +172,14 @@ impl<'a> FeSolver<'a> {
             pred: vec![0.0; n],
             columns: Columns::new(wheels),
         };
-        solver.initial_accelerations(c)?;
+        solver.initial_accelerations()?;
         Ok(solver)
     }
 
     /// Accelerations from the equations of motion at t = 0, with the contact forces from the
     /// initial state. With interior flexibility F_j also appears in b_j = beta F_j and (at
     /// frozen F_j) b_j' = v beta_x F_j: solved for F_j.
-    fn initial_accelerations(&mut self, c: f64) -> Result<(), FeError> {
+    fn initial_accelerations(&mut self) -> Result<(), FeError> {
         for j in 0..self.force.len() {
             let cv_j = &self.contacts[j];
             let (s_h, k_h) = self.contact[j];
@@ -184,10 +194,19 @@ impl<'a> FeSolver<'a> {
             self.bubble[j] = beta * self.force[j];
             self.bubble_rate[j] = beta_rate * self.force[j];
         }
-        // M d'' = sum N_j F_j - c M d' - K d.
+        // M d'' = sum N_j F_j - C d' - K d.
         let rhs = &mut self.pred;
         self.stiffness.mul_into(&self.d, &mut self.work);
-        self.mass.mul_into(&self.vd, rhs);
+        let c = match &self.damping {
+            Damping::Proportional(c) => {
+                self.mass.mul_into(&self.vd, rhs);
+                *c
+            }
+            Damping::Matrix(damping) => {
+                damping.mul_into(&self.vd, rhs);
+                1.0
+            }
+        };
         for k in 0..self.ad.len() {
             self.ad[k] = -self.work[k] - c * rhs[k];
         }
@@ -264,14 +283,25 @@ impl<'a> FeSolver<'a> {
             self.next[j] = self.mesh.contact(j, self.v * t1 + self.wheel_x[j])?;
         }
         let n = self.d.len();
-        // Beam: Keff Dd = M ((4/dt + c) d' + d'') - K d + sum_j N_j F_j. The predictor Dd*
-        // (loads left out) from one banded solve; the responses G_j = Keff^-1 N_j to unit loads
-        // at the contact points from the kept columns of Keff^-1.
+        // Beam: Keff Dd = M ((4/dt) d' + d'') + C d' - K d + sum_j N_j F_j (with C = c M:
+        // M ((4/dt + c) d' + d'')). The predictor Dd* (loads left out) from one banded solve;
+        // the responses G_j = Keff^-1 N_j to unit loads at the contact points from the kept
+        // columns of Keff^-1.
         let pred = &mut self.pred;
+        let rate = match &self.damping {
+            Damping::Proportional(c) => 4.0 / dt + c,
+            Damping::Matrix(_) => 4.0 / dt,
+        };
         for k in 0..n {
-            self.work[k] = self.mass_rate * self.vd[k] + self.ad[k];
+            self.work[k] = rate * self.vd[k] + self.ad[k];
         }
         self.mass.mul_into(&self.work, pred);
+        if let Damping::Matrix(c) = &self.damping {
+            c.mul_into(&self.vd, &mut self.work);
+            for k in 0..n {
+                pred[k] += self.work[k];
+            }
+        }
         self.stiffness.mul_into(&self.d, &mut self.work);
         for k in 0..n {
             pred[k] -= self.work[k];
@@ -378,14 +408,11 @@ impl Columns {
         if contacts
             .iter()
             .zip(&self.slots)
-            .all(|(c, s)| c.first() == s.0)
+            .all(|(c, s)| c.dofs()[0] == s.0)
         {
             return;
         }
-        let mut needed: Vec<usize> = contacts
-            .iter()
-            .flat_map(|c| c.first()..c.first() + 4)
-            .collect();
+        let mut needed: Vec<usize> = contacts.iter().flat_map(|c| *c.dofs()).collect();
         needed.sort_unstable();
         needed.dedup();
         let mut k = 0;
@@ -416,7 +443,7 @@ impl Columns {
         self.cols.extend(fresh);
         for (slot, c) in self.slots.iter_mut().zip(contacts) {
             let index = |d: usize| self.dofs.iter().position(|&x| x == d).expect("kept");
-            *slot = (c.first(), [0, 1, 2, 3].map(|l| index(c.first() + l)));
+            *slot = (c.dofs()[0], c.dofs().map(index));
         }
     }
 
@@ -442,12 +469,18 @@ fn initial_state(
     p: &Params,
     train: &FeTrain,
     mesh: &Mesh,
+    track: &TrackModel,
     cfg: &FeConfig,
     start: TrainStart<'_>,
     irregularity: &dyn Irregularity,
 ) -> Result<InitialState, FeError> {
     let dofs = train.dofs();
     match start {
+        TrainStart::Given { .. } if mesh.node_dofs != 2 || track.sleepers.is_some() => {
+            Err(FeError::Unsupported {
+                what: "given start (a rail field alone) on a layered or discrete foundation",
+            })
+        }
         TrainStart::Given { rail, q, q_dot } => {
             check_len("TrainStart::Given.q", dofs, q.len())?;
             check_len("TrainStart::Given.q_dot", dofs, q_dot.len())?;
@@ -463,10 +496,11 @@ fn initial_state(
                     end = end.max(z[0].abs());
                     continue;
                 }
-                d[2 * j] = z[0];
-                d[2 * j + 1] = z[1];
-                vd[2 * j] = zt[0] - v * z[1];
-                vd[2 * j + 1] = zt[1] - v * z[2];
+                let k = mesh.rail_dof(j);
+                d[k] = z[0];
+                d[k + 1] = z[1];
+                vd[k] = zt[0] - v * z[1];
+                vd[k + 1] = zt[1] - v * z[2];
             }
             let (y, vy) = (
                 DVector::from_column_slice(q),
@@ -486,7 +520,7 @@ fn initial_state(
             let r0: Vec<f64> = (0..train.wheel_x.len())
                 .map(|j| irregularity.under_wheel(j, 0.0).0)
                 .collect();
-            let st = FeStatics::on_mesh(p, train, mesh, cfg.interior_flexibility, &r0)?;
+            let st = FeStatics::on_mesh(p, train, mesh, track, cfg.interior_flexibility, &r0)?;
             let mut y = DVector::from_vec(st.q);
             let mut vy = DVector::zeros(dofs);
             if !offset.is_empty() {
@@ -495,8 +529,9 @@ fn initial_state(
             if !rate.is_empty() {
                 vy += DVector::from_column_slice(rate);
             }
-            let n = mesh.dofs();
-            let end = st.d[2].abs().max(st.d[n - 4].abs());
+            let end = st.d[mesh.rail_dof(1)]
+                .abs()
+                .max(st.d[mesh.rail_dof(mesh.elements - 1)].abs());
             Ok((st.d, st.d_rate, y, vy, end))
         }
     }
@@ -511,15 +546,5 @@ fn check_len(what: &'static str, expected: usize, found: usize) -> Result<(), Fe
             expected,
             found,
         })
-    }
-}
-
-/// The finite elements model the paper's Winkler layer only: a layered foundation is refused.
-pub(crate) fn winkler_only(p: &Params) -> Result<(), FeError> {
-    match p.track.layers {
-        Some(_) => Err(FeError::Unsupported {
-            what: "layered foundation",
-        }),
-        None => Ok(()),
     }
 }

@@ -26,8 +26,9 @@
 use nalgebra::{DMatrix, DVector};
 
 use super::fe::{FeConfig, FeError};
-use super::hermite::{assemble, assemble_steady, Mesh};
+use super::hermite::Mesh;
 use super::solver::spd_error;
+use super::track::{assemble_steady, TrackModel};
 use super::train::FeTrain;
 use trackvehicle_model::Params;
 
@@ -55,12 +56,12 @@ impl FeStatics {
     /// (its element length, margins and t_end; the wheels at their train positions).
     pub fn new(p: &Params, train: &FeTrain, cfg: &FeConfig) -> Result<FeStatics, FeError> {
         p.validate()?;
-        super::solver::winkler_only(p)?;
         cfg.validate()?;
         train.validate()?;
-        let mesh = train.mesh(p, cfg)?;
+        let track = TrackModel::new(p, cfg)?;
+        let mesh = train.mesh(p, cfg, &track)?;
         let r0 = vec![0.0; train.wheel_x.len()];
-        FeStatics::on_mesh(p, train, &mesh, cfg.interior_flexibility, &r0)
+        FeStatics::on_mesh(p, train, &mesh, &track, cfg.interior_flexibility, &r0)
     }
 
     /// The static state on `mesh` with the rail surface r_j = `r0[j]` under wheel j (module
@@ -69,10 +70,11 @@ impl FeStatics {
         p: &Params,
         train: &FeTrain,
         mesh: &Mesh,
+        track: &TrackModel,
         interior_flexibility: bool,
         r0: &[f64],
     ) -> Result<FeStatics, FeError> {
-        let (a, convection) = assemble_steady(p, mesh);
+        let (a, convection, unit_mass) = assemble_steady(track, mesh, p.v);
         let lu = a
             .lu()
             .map_err(|e| spd_error("moving-frame static beam (is v below critical?)", e))?;
@@ -131,18 +133,24 @@ impl FeStatics {
                 d[k] += g[k] * f;
             }
         }
-        // d_t = -v M_1^-1 D d: with the rho A-scaled mass of `assemble`, -v rho A M^-1 D d.
-        let (mass, _) = assemble(p, mesh);
+        // d_t = -v M_1^-1 D d on the Winkler layer; zero where the start is the state at rest
+        // (`track.rs`, `assemble_steady`).
         let mut d_rate = vec![0.0; n];
-        convection.mul_into(&d, &mut d_rate);
-        for dof in [0, 1, n - 2, n - 1] {
-            d_rate[dof] = 0.0;
+        if !track.at_rest() {
+            convection.mul_into(&d, &mut d_rate);
+            let mut unit_mass = unit_mass;
+            let nd = mesh.node_dofs;
+            for dof in (0..nd).chain(n - nd..n) {
+                d_rate[dof] = 0.0;
+                unit_mass.clamp(dof);
+            }
+            let scale = -p.v;
+            d_rate.iter_mut().for_each(|x| *x *= scale);
+            unit_mass
+                .cholesky()
+                .map_err(|e| spd_error("mass", e))?
+                .solve_in_place(&mut d_rate);
         }
-        let scale = -p.v * p.rho_a();
-        d_rate.iter_mut().for_each(|x| *x *= scale);
-        mass.cholesky()
-            .map_err(|e| spd_error("mass", e))?
-            .solve_in_place(&mut d_rate);
         Ok(FeStatics {
             q,
             contact_force: force,

@@ -29,6 +29,7 @@ use nalgebra::{DMatrix, DVector};
 use super::fe::{FeConfig, FeError, Irregularity};
 use super::hermite::Mesh;
 use super::solver::FeSolver;
+use super::track::TrackModel;
 use trackvehicle_model::train::Train;
 use trackvehicle_model::Params;
 
@@ -169,14 +170,19 @@ impl FeTrain {
 
     /// The mesh of `cfg` for this train: `margin_behind` behind the rearmost wheel at t = 0,
     /// `margin_ahead` ahead of the leading one at t_end.
-    pub(super) fn mesh(&self, p: &Params, cfg: &FeConfig) -> Result<Mesh, FeError> {
+    pub(super) fn mesh(
+        &self,
+        p: &Params,
+        cfg: &FeConfig,
+        track: &TrackModel,
+    ) -> Result<Mesh, FeError> {
         let front = self
             .wheel_x
             .iter()
             .copied()
             .fold(f64::NEG_INFINITY, f64::max);
         let rear = self.wheel_x.iter().copied().fold(f64::INFINITY, f64::min);
-        Mesh::new(front, rear, p.v, cfg)
+        Mesh::new(front, rear, p.v, cfg, track.node_dofs())
     }
 }
 
