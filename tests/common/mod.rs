@@ -3,6 +3,7 @@
 
 pub mod c_api;
 pub mod dip;
+pub mod jenkins;
 
 use serde_json::Value;
 use trackvehicle::model::params::{Contact, Track, Vehicle};
