@@ -15,7 +15,9 @@
 //! Galerkin with the Hermite cubics N(x) (degrees of freedom z and z_x at every node, see
 //! `hermite.rs`) gives `M d'' + c M d' + (K_b + (s / rho A) M) d = sum_i N(x_i(t)) F_i`,
 //! c = k / (rho A): the consistent mass M, the bending stiffness K_b, and foundation stiffness
-//! and damping of the mass matrix's shape. The wheel sees z(x_i) = N(x_i) . d and, through the
+//! and damping of the mass matrix's shape. On the layered foundations (rail pads, sleepers,
+//! ballast, subgrade), smeared or on discrete sleepers, the foundation's layers are fields of
+//! their own (`track.rs`), and the runs start from the finite element's static state at rest. The wheel sees z(x_i) = N(x_i) . d and, through the
 //! convective part of the contact damping, z_x(x_i) = N'(x_i) . d; as x_i(t) moves, it passes
 //! from element to element. With [`FeConfig::interior_flexibility`] the rail under the wheel is
 //! N(x_i) . d + beta(x_i) F_i, the loaded element's interior bending added in series with the
