@@ -497,6 +497,27 @@ impl Factored {
             None => vec![self.left[0], self.left[1], self.right[0], self.right[1]],
         }
     }
+
+    /// Each root with the size of its wave's residue in B up to their common factor,
+    /// abs(Q(w - v lambda_j) / prod_{k != j} (lambda_j - lambda_k)) (Q = 1 on the Winkler
+    /// layer): how much each wave e^{lambda_j eta} carries. (Near-double roots have large
+    /// residues that cancel in pairs: they count as large, on the safe side.)
+    pub fn waves(&self) -> Vec<(C64, f64)> {
+        let roots = self.roots();
+        roots
+            .iter()
+            .enumerate()
+            .map(|(j, &x)| {
+                let q = self.layered.as_ref().map_or(1.0, |f| f.q_at(x).norm());
+                let d = roots
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, _)| *k != j)
+                    .fold(1.0, |acc, (_, r)| acc * (x - r).norm());
+                (x, q / d)
+            })
+            .collect()
+    }
 }
 
 /// B at eta and eta + span with shared exponentials (see [`Factored::pair`]): the residue form

@@ -783,7 +783,7 @@ impl LayeredFactored {
     }
 
     /// Q(w - v lambda).
-    fn q_at(&self, l: C64) -> C64 {
+    pub(crate) fn q_at(&self, l: C64) -> C64 {
         self.q
             .iter()
             .rev()

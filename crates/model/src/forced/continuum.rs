@@ -39,6 +39,12 @@ const FIRST_STRIDE: usize = 2;
 /// Samples per pole pair in an attempt's pole relocation (the grid thinned to about this).
 const RELOCATION_SAMPLES_PER_PAIR: usize = 6;
 
+/// On a layered foundation, a wave whose size at the largest separation,
+/// abs(residue) e^{-abs(Re lambda) eta_max}, is below WAVE_FLOOR times the largest residue at
+/// that frequency is not resolved by the validation grid: far below the smallest error the fit
+/// is held to (`bound` x [`FLOOR`] of a function's largest value, 2e-6).
+const WAVE_FLOOR: f64 = 1e-9;
+
 /// Settings of the continuum fit.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FitSettings {
@@ -185,7 +191,12 @@ impl Sampled {
 /// fraction `ratio` of the frequency, the distance to the cut's branch point, and the
 /// frequency change that turns the phase kappa eta_max of the fastest wave by 1 rad
 /// (d kappa / d omega <= kappa / (2 omega) for the bending wave, kappa the largest
-/// abs(Im lambda) of the roots at omega).
+/// abs(Im lambda) of the roots at omega, on a layered track those whose wave still counts at
+/// eta_max, see [`WAVE_FLOOR`]). On a layered track at speed the foundation's roots lambda = (w - p_Q) / v
+/// ring behind the load with kappa about omega / v, but they carry little (their residues are
+/// of order F / (E I lambda^4) of the rail's) and decay like e^{Re p_Q eta / v} (e^-45 over
+/// the wagon's 9 m at 30 m/s on the two-layer track): resolving their phase took 5000 samples
+/// where 150 do.
 pub fn validation_grid(
     beam: &MovingBeam,
     eta_max: f64,
@@ -200,7 +211,18 @@ pub fn validation_grid(
     let mut w = lo;
     while w < hi {
         let f = beam.factor(C64::new(0.0, w))?;
-        let kappa = f.roots().iter().map(|r| r.im.abs()).fold(0.0, f64::max);
+        let waves = f.waves();
+        let top = waves.iter().map(|w| w.1).fold(0.0, f64::max);
+        // (On the Winkler layer every wave is resolved: the rail's four are all there are, and
+        // with a very flexible rail, track.I = 1e-7 m^4, one the criterion drops matters.)
+        let counts = |r: &C64, size: f64| {
+            beam.layers.is_none() || size * (-r.re.abs() * eta_max).exp() >= WAVE_FLOOR * top
+        };
+        let kappa = waves
+            .iter()
+            .filter(|(r, size)| counts(r, *size))
+            .map(|(r, _)| r.im.abs())
+            .fold(0.0, f64::max);
         let dist = (d * d + (w - edge) * (w - edge)).sqrt();
         let mut step = (ratio * w).min(dist);
         if kappa * eta_max > 0.0 {
