@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackVehicle" guid="{8cbef5a0-0a92-4b88-8971-56a8bee9a6e5}" description="Railway track-vehicle in-plane dynamics in closed form: an infinite Euler-Bernoulli beam on a damped Winkler foundation carrying a two-axle vehicle at constant speed (z positive down, SI units)" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackVehicle" guid="{0d000523-dab4-a583-bbf2-ceaa26fce19d}" description="Railway track-vehicle in-plane dynamics in closed form: an infinite Euler-Bernoulli beam on a damped Winkler foundation or on rail pads, sleepers, ballast and subgrade (track.foundation), carrying a two-axle vehicle at constant speed (z positive down, SI units)" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackVehicle" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -25,6 +25,9 @@
     <Unit name="kg">
       <BaseUnit kg="1"/>
       <DisplayUnit name="t" factor="0.001"/>
+    </Unit>
+    <Unit name="kg/m">
+      <BaseUnit kg="1" m="-1"/>
     </Unit>
     <Unit name="kg/m3">
       <BaseUnit kg="1" m="-3"/>
@@ -102,10 +105,10 @@
     <ScalarVariable name="track.E" valueReference="3" description="Young's modulus of the rail E" causality="parameter" variability="fixed" initial="exact">
       <Real unit="Pa" displayUnit="GPa" start="210000000000"/>
     </ScalarVariable>
-    <ScalarVariable name="track.s" valueReference="4" description="foundation stiffness per unit length s (both rails)" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="track.s" valueReference="4" description="foundation stiffness per unit length s (both rails; the Winkler layer, track.foundation = 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N/m2" displayUnit="MN/m2" start="70000000"/>
     </ScalarVariable>
-    <ScalarVariable name="track.k" valueReference="5" description="foundation damping per unit length k" causality="parameter" variability="fixed" initial="exact">
+    <ScalarVariable name="track.k" valueReference="5" description="foundation damping per unit length k (the Winkler layer, track.foundation = 0)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m2" displayUnit="kN.s/m2" start="60000"/>
     </ScalarVariable>
     <ScalarVariable name="vehicle.l1" valueReference="6" description="mass centre to the leading wheelset l1" causality="parameter" variability="fixed" initial="exact">
@@ -186,7 +189,7 @@
     <ScalarVariable name="sensor.x" valueReference="31" description="fixed track position of the rail-deflection sensor" causality="parameter" variability="fixed" initial="exact">
       <Real unit="m" start="50"/>
     </ScalarVariable>
-    <ScalarVariable name="v_critical" valueReference="32" description="critical velocity of the undamped beam (4 E I s / (rho A)^2)^(1/4)" causality="calculatedParameter" variability="fixed" initial="calculated">
+    <ScalarVariable name="v_critical" valueReference="32" description="critical velocity of the undamped beam (4 E I s / (rho A)^2)^(1/4); on a layered foundation the smallest local minimum of a free wave's phase velocity (docs/track.md)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Real unit="m/s" displayUnit="km/h"/>
     </ScalarVariable>
     <ScalarVariable name="mode[1].re" valueReference="33" description="real part of the vehicle mode's complex frequency (decay rate if negative)" causality="calculatedParameter" variability="fixed" initial="calculated">
@@ -447,6 +450,30 @@
     <ScalarVariable name="wheelset2.oor.phase" valueReference="118" description="phase of the out-of-roundness at rolled distance 0, -2 pi to 2 pi rad" causality="parameter" variability="fixed" initial="exact">
       <Real unit="rad" min="-6.283185307179586" max="6.283185307179586" start="0"/>
     </ScalarVariable>
+    <ScalarVariable name="track.foundation.sp" valueReference="119" description="rail pad stiffness per metre, both rails" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m2" displayUnit="MN/m2" min="1000000" max="100000000000" start="217000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="track.foundation.kp" valueReference="120" description="rail pad damping per metre, both rails" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m2" displayUnit="kN.s/m2" min="1000" max="10000000" start="250000"/>
+    </ScalarVariable>
+    <ScalarVariable name="track.foundation.ms" valueReference="121" description="sleeper mass per metre" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m" min="1" max="10000" start="418"/>
+    </ScalarVariable>
+    <ScalarVariable name="track.foundation.sb" valueReference="122" description="ballast stiffness per metre" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m2" displayUnit="MN/m2" min="100000" max="10000000000" start="459000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="track.foundation.kb" valueReference="123" description="ballast damping per metre" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m2" displayUnit="kN.s/m2" min="1000" max="10000000" start="196000"/>
+    </ScalarVariable>
+    <ScalarVariable name="track.foundation.mb" valueReference="124" description="ballast mass per metre (three layers)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="kg/m" min="1" max="100000" start="1771"/>
+    </ScalarVariable>
+    <ScalarVariable name="track.foundation.sg" valueReference="125" description="subgrade stiffness per metre (three layers)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N/m2" displayUnit="MN/m2" min="100000" max="10000000000" start="258000000"/>
+    </ScalarVariable>
+    <ScalarVariable name="track.foundation.kg" valueReference="126" description="subgrade damping per metre (three layers)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="N.s/m2" displayUnit="kN.s/m2" min="0" max="10000000" start="104000"/>
+    </ScalarVariable>
     <ScalarVariable name="modes.count" valueReference="0" description="number of zeros of the characteristic function in the search region (vehicle and track modes)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Integer/>
     </ScalarVariable>
@@ -455,6 +482,9 @@
     </ScalarVariable>
     <ScalarVariable name="wheelset2.oor.order" valueReference="2" description="order n of the wheel's out-of-roundness r = amplitude sin(n s / radius + phase) (1: eccentricity), 1 to 40" causality="parameter" variability="fixed" initial="exact">
       <Integer min="1" max="40" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="track.foundation" valueReference="3" description="the rail's foundation: 0 the paper's Winkler layer (track.s, track.k), 1 two layers (rail pads, sleepers, ballast: track.foundation.sp to .kb), 2 three layers (and a ballast mass on the subgrade: .sp to .kg); docs/track.md" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="2" start="0"/>
     </ScalarVariable>
     <ScalarVariable name="initial.rail_static" valueReference="0" description="release with the rail at rest in its static bowl (the physical release) instead of the paper's rail that follows the eight modes; stepped by the forced response (docs/forced.md)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
@@ -496,71 +526,71 @@
       <Unknown index="88" dependencies="91 92" dependenciesKind="fixed fixed"/>
       <Unknown index="89" dependencies="91 92" dependenciesKind="fixed fixed"/>
       <Unknown index="90" dependencies=""/>
-      <Unknown index="124" dependencies="91 92"/>
-      <Unknown index="125" dependencies="91 92"/>
+      <Unknown index="133" dependencies="91 92"/>
+      <Unknown index="134" dependencies="91 92"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="33" dependencies="1 2 3 4 5"/>
-      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="46" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="47" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="48" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="49" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="50" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="51" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="52" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="53" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="54" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="55" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="56" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="57" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="58" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="59" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="60" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="63" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="64" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="65" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 120 122 123 125 126 131"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="46" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="47" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="48" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="49" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="50" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="51" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="52" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="53" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="54" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="55" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="56" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="57" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="58" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="59" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="60" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="63" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="64" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="65" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
       <Unknown index="66" dependencies=""/>
-      <Unknown index="67" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
-      <Unknown index="68" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
-      <Unknown index="69" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 93 94 95 123"/>
-      <Unknown index="70" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
-      <Unknown index="71" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
-      <Unknown index="72" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 93 94 96 123"/>
-      <Unknown index="73" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
-      <Unknown index="74" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
-      <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
-      <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
-      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 93 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 121 122 123 126"/>
-      <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
-      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
-      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 94 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 121 122 123 126"/>
-      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
-      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
+      <Unknown index="67" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="68" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="69" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 93 94 95 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="70" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="71" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="72" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 93 94 96 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="73" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="74" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 93 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 129 130 131 132 135"/>
+      <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 94 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 129 130 131 132 135"/>
+      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
       <Unknown index="83" dependencies="7"/>
-      <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
-      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 121 122 123 126"/>
+      <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 129 130 131 132 135"/>
       <Unknown index="86" dependencies="8"/>
-      <Unknown index="87" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 123"/>
-      <Unknown index="88" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 121 122 123 126"/>
-      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 123"/>
-      <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 32 123"/>
-      <Unknown index="120" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21"/>
-      <Unknown index="124" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 121 122 123 126"/>
-      <Unknown index="125" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 121 122 123 126"/>
+      <Unknown index="87" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="88" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 129 130 131 132 135"/>
+      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 32 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="128" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="133" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 129 130 131 132 135"/>
+      <Unknown index="134" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 129 130 131 132 135"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

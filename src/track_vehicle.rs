@@ -445,7 +445,7 @@ impl FmuModel for TrackVehicle {
 
     const INFO: ModelInfo = ModelInfo {
         identifier: "TrackVehicle",
-        description: "Railway track-vehicle in-plane dynamics in closed form: an infinite Euler-Bernoulli beam on a damped Winkler foundation carrying a two-axle vehicle at constant speed (z positive down, SI units)",
+        description: "Railway track-vehicle in-plane dynamics in closed form: an infinite Euler-Bernoulli beam on a damped Winkler foundation or on rail pads, sleepers, ballast and subgrade (track.foundation), carrying a two-axle vehicle at constant speed (z positive down, SI units)",
         log_categories: &[
             ("logStatusWarning", "warnings: a growing mode, a step that needed care"),
             ("logStatusError", "errors: invalid parameters or calls, with what is allowed"),

@@ -17,6 +17,7 @@
 
 use crate::model::defects::DEFECT_PARAMETERS as D;
 use crate::model::forced::Input;
+use crate::model::foundation::{FoundationChoice, LAYER_PARAMETERS as F};
 use crate::model::geometry::PARAMETERS as G;
 use crate::model::{
     Channel, FreeResponse, InitialOffsets, ModalState, Outputs, Params, RailRow, Spectrum,
@@ -49,6 +50,9 @@ pub struct Setup {
     pub geometry_file: String,
     /// Each wheelset's defects (`wheelsetN.flat.*`, `wheelsetN.oor.*`, docs/track.md).
     pub defects: [crate::model::defects::Defect; 2],
+    /// The foundation's type and layer values (`track.foundation`, `track.foundation.*`,
+    /// docs/track.md), kept in step with `params.track.layers` by their setters.
+    pub foundation: FoundationChoice,
 }
 
 impl Default for Setup {
@@ -63,6 +67,7 @@ impl Default for Setup {
             geometry: Default::default(),
             geometry_file: String::new(),
             defects: Default::default(),
+            foundation: FoundationChoice::default(),
         }
     }
 }
@@ -291,6 +296,33 @@ macro_rules! geometry {
     };
 }
 
+/// The layered foundation's parameter `foundation::LAYER_PARAMETERS[k]` (`track.foundation.*`,
+/// the one table of the layers' names, units and ranges), applied to the parameters' layers.
+macro_rules! layer {
+    ($k:literal) => {
+        Variable {
+            name: F[$k].name,
+            description: F[$k].description,
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            ty: ScalarType::Real,
+            unit: Some(F[$k].unit),
+            display_unit: F[$k].display_unit,
+            access: Access::Setup {
+                get: |s: &Setup| s.foundation.values[$k],
+                set: |s: &mut Setup, x: f64| {
+                    s.foundation.values[$k] = x;
+                    s.params.track.layers = s.foundation.layers();
+                },
+                range: Some(F[$k].range),
+            },
+            group: Some(MODEL),
+            initial: NONE,
+            step: NONE,
+        }
+    };
+}
+
 /// A wheelset's defect parameter: its full name, the wheelset (0, 1) and the row of
 /// `defects::DEFECT_PARAMETERS` (one table for every vehicle FMU).
 macro_rules! defect {
@@ -415,7 +447,7 @@ const MAIN_ROWS: [Variable; 58] = [
         "N/m2",
         Some("MN/m2"),
         MODEL,
-        "foundation stiffness per unit length s (both rails)",
+        "foundation stiffness per unit length s (both rails; the Winkler layer, track.foundation = 0)",
         |s| s.params.track.s
     ),
     param!(
@@ -423,7 +455,7 @@ const MAIN_ROWS: [Variable; 58] = [
         "N.s/m2",
         Some("kN.s/m2"),
         MODEL,
-        "foundation damping per unit length k",
+        "foundation damping per unit length k (the Winkler layer, track.foundation = 0)",
         |s| s.params.track.k
     ),
     // Vehicle, eqs. (1)-(3).
@@ -632,7 +664,7 @@ const MAIN_ROWS: [Variable; 58] = [
     // Calculated parameters.
     Variable {
         name: "v_critical",
-        description: "critical velocity of the undamped beam (4 E I s / (rho A)^2)^(1/4)",
+        description: "critical velocity of the undamped beam (4 E I s / (rho A)^2)^(1/4); on a layered foundation the smallest local minimum of a free wave's phase velocity (docs/track.md)",
         causality: Causality::CalculatedParameter,
         variability: Variability::Fixed,
         ty: ScalarType::Real,
@@ -641,7 +673,20 @@ const MAIN_ROWS: [Variable; 58] = [
         access: Access::Spectrum(|s: &Spectrum| s.critical_velocity),
         group: None,
         // The undamped beam's alone.
-        initial: on_names(&["track.rho", "track.A", "track.I", "track.E", "track.s"]),
+        initial: on_names(&[
+            "track.rho",
+            "track.A",
+            "track.I",
+            "track.E",
+            "track.s",
+            // (The layers' masses and springs; the undamped track's, not its dampers.)
+            "track.foundation",
+            "track.foundation.sp",
+            "track.foundation.ms",
+            "track.foundation.sb",
+            "track.foundation.mb",
+            "track.foundation.sg",
+        ]),
         step: NONE,
     },
     // Outputs (z positive down, absolute).
@@ -958,9 +1003,34 @@ pub const INTEGERS: [Variable; 1] = [Variable {
 }];
 
 /// The Integer parameters, after the Integer outputs so that their value references stay.
-pub const INTEGER_PARAMETERS: [Variable; 2] = [
+pub const INTEGER_PARAMETERS: [Variable; 3] = [
     defect!("wheelset1.oor.order", 0, 4, ScalarType::Integer),
     defect!("wheelset2.oor.order", 1, 4, ScalarType::Integer),
+    Variable {
+        name: "track.foundation",
+        description: "the rail's foundation: 0 the paper's Winkler layer (track.s, track.k), 1 two layers (rail pads, sleepers, ballast: track.foundation.sp to .kb), 2 three layers (and a ballast mass on the subgrade: .sp to .kg); docs/track.md",
+        causality: Causality::Parameter,
+        variability: Variability::Fixed,
+        ty: ScalarType::Integer,
+        unit: None,
+        display_unit: None,
+        access: Access::Setup {
+            get: |s: &Setup| f64::from(s.foundation.kind),
+            set: |s: &mut Setup, x: f64| {
+                // (Out of range, kept as given and refused by Setup::validate.)
+                s.foundation.kind = if x.is_finite() && x.abs() < 1e9 {
+                    x as i32
+                } else {
+                    i32::MAX
+                };
+                s.params.track.layers = s.foundation.layers();
+            },
+            range: Some((0.0, 2.0)),
+        },
+        group: Some(MODEL),
+        initial: NONE,
+        step: NONE,
+    },
 ];
 
 /// The String variables.
@@ -979,7 +1049,7 @@ pub const STRINGS: [Variable; 1] = [Variable {
 }];
 
 /// Parameters added after the inputs, so that earlier value references stay.
-pub const LATE_PARAMETERS: [Variable; 23] = [
+pub const LATE_PARAMETERS: [Variable; 31] = [
     param!(
         "forced.band",
         "Hz",
@@ -1010,6 +1080,14 @@ pub const LATE_PARAMETERS: [Variable; 23] = [
     defect!("wheelset2.flat.depth", 1, 3),
     defect!("wheelset2.oor.amplitude", 1, 5),
     defect!("wheelset2.oor.phase", 1, 6),
+    layer!(0),
+    layer!(1),
+    layer!(2),
+    layer!(3),
+    layer!(4),
+    layer!(5),
+    layer!(6),
+    layer!(7),
 ];
 
 /// Number of Real variables.
@@ -1071,6 +1149,7 @@ impl Setup {
     /// Validates the whole setup: the model parameters (with their own messages), the initial
     /// offsets, and the probe and sensor positions (finite).
     pub fn validate(&self) -> Result<(), crate::model::ModelError> {
+        self.foundation.validate()?;
         self.params.validate_ranges()?;
         self.initial.validate()?;
         self.geometry.profile()?;

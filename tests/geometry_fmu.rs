@@ -7,40 +7,11 @@ mod common;
 use std::ffi::CString;
 use std::ptr::null;
 
-use common::c_api::{callbacks, get, vr};
+use common::c_api::{callbacks, get, vr, with};
 use trackvehicle::description::instantiation_token;
 use trackvehicle::exports::*;
 use trackvehicle::track_vehicle::TrackVehicle;
-use trackvehicle_fmi2::c_api::bindings::{
-    fmi2CallbackFunctions, fmi2Component, fmi2Status_fmi2OK as OK,
-};
-
-/// An instance with the named Real (or Integer: the out-of-roundness orders) parameters set
-/// before initialisation; None where fmi2ExitInitializationMode refuses them.
-fn with(cb: &fmi2CallbackFunctions, set: &[(&str, f64)]) -> Option<fmi2Component> {
-    let name = CString::new("geometry").unwrap();
-    let token = CString::new(instantiation_token(&TrackVehicle::default())).unwrap();
-    // SAFETY: valid strings, callbacks that outlive the instance, one value per reference.
-    unsafe {
-        let c = fmi2Instantiate(name.as_ptr(), 1, token.as_ptr(), null(), cb, 0, 0);
-        assert!(!c.is_null());
-        for (n, x) in set {
-            match trackvehicle::variables::lookup(n) {
-                Some((trackvehicle::variables::ScalarType::Integer, r)) => {
-                    assert_eq!(fmi2SetInteger(c, &r, 1, &(*x as i32)), OK, "{n}")
-                }
-                _ => assert_eq!(fmi2SetReal(c, &vr(n), 1, x), OK, "{n}"),
-            }
-        }
-        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
-        assert_eq!(fmi2EnterInitializationMode(c), OK);
-        if fmi2ExitInitializationMode(c) != OK {
-            fmi2FreeInstance(c);
-            return None;
-        }
-        Some(c)
-    }
-}
+use trackvehicle_fmi2::c_api::bindings::{fmi2Component, fmi2Status_fmi2OK as OK};
 
 /// Contact forces every millisecond for `ms` milliseconds, stepping `per_ms` steps per
 /// millisecond.

@@ -541,11 +541,13 @@ fn check_declared_move<M: FmuModel>(
 /// FMI allows (a master then recomputes more than it needs, nothing is wrong).
 #[test]
 fn track_vehicle_spectrum_declares_exactly_the_parameters_it_moves_with() {
-    use Value::Boolean;
+    use Value::{Boolean, Integer};
     check_declared_move::<TrackVehicle>(
         &[
             &[("initial.rail_static", Boolean(false))],
             &[("initial.rail_static", Boolean(true))],
+            // The layers' parameters move the spectrum on the three-layer foundation.
+            &[("track.foundation", Integer(2))],
         ],
         // (The roots converge to rounding; the contact damper moves the carbody's frequencies
         // by 1e-10 for a tenth more k_H.)

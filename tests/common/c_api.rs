@@ -57,3 +57,30 @@ pub fn initialised(cb: &fmi2CallbackFunctions) -> fmi2Component {
         c
     }
 }
+
+/// An instance with the named Real (or Integer: the out-of-roundness orders, the foundation's type) parameters set
+/// before initialisation; None where fmi2ExitInitializationMode refuses them.
+pub fn with(cb: &fmi2CallbackFunctions, set: &[(&str, f64)]) -> Option<fmi2Component> {
+    let name = CString::new("with").unwrap();
+    let token = CString::new(instantiation_token(&TrackVehicle::default())).unwrap();
+    // SAFETY: valid strings, callbacks that outlive the instance, one value per reference.
+    unsafe {
+        let c = fmi2Instantiate(name.as_ptr(), 1, token.as_ptr(), null(), cb, 0, 0);
+        assert!(!c.is_null());
+        for (n, x) in set {
+            match lookup(n) {
+                Some((ScalarType::Integer, r)) => {
+                    assert_eq!(fmi2SetInteger(c, &r, 1, &(*x as i32)), OK, "{n}")
+                }
+                _ => assert_eq!(fmi2SetReal(c, &vr(n), 1, x), OK, "{n}"),
+            }
+        }
+        assert_eq!(fmi2SetupExperiment(c, 0, 0.0, 0.0, 0, 0.0), OK);
+        assert_eq!(fmi2EnterInitializationMode(c), OK);
+        if fmi2ExitInitializationMode(c) != OK {
+            fmi2FreeInstance(c);
+            return None;
+        }
+        Some(c)
+    }
+}

@@ -106,6 +106,20 @@ def build_cli() -> Path:
 # --------------------------------------------------------------------------------------------
 
 
+# track.foundation = 0, 1, 2 (the FMU's Integer parameter) in the parameter file.
+FOUNDATION_TYPES = ("winkler", "two_layer", "three_layer")
+
+# The typical layered tracks of docs/track.md as FMU start values.
+TWO_LAYERS = {"track.foundation": 1, "track.foundation.sp": 8.2e8, "track.foundation.kp": 6.5e4,
+              "track.foundation.ms": 618.0, "track.foundation.sb": 7.3e7,
+              "track.foundation.kb": 1.2e5}
+THREE_LAYERS = {"track.foundation": 2, "track.foundation.sp": 2.17e8,
+                "track.foundation.kp": 2.5e5, "track.foundation.ms": 418.0,
+                "track.foundation.sb": 4.59e8, "track.foundation.kb": 1.96e5,
+                "track.foundation.mb": 1771.0, "track.foundation.sg": 2.58e8,
+                "track.foundation.kg": 1.04e5}
+
+
 def split_start_values(start_values: dict) -> tuple[dict, dict, dict]:
     """FMU start values -> (params JSON, initial JSON, the rest: probe.xi, sensor.x)."""
     params: dict = {}
@@ -114,6 +128,14 @@ def split_start_values(start_values: dict) -> tuple[dict, dict, dict]:
     for name, value in start_values.items():
         if name.startswith("initial."):
             initial[name.split(".", 1)[1]] = value
+        elif name == "track.foundation" or name.startswith("track.foundation."):
+            # The FMU's type number and layer values: the parameter file's "foundation"
+            # object (every layer value the type uses must be among the start values).
+            foundation = params.setdefault("track", {}).setdefault("foundation", {})
+            if name == "track.foundation":
+                foundation["type"] = FOUNDATION_TYPES[int(value)]
+            else:
+                foundation[name.rsplit(".", 1)[1]] = value
         elif name.split(".")[0] in ("track", "vehicle", "contact"):
             group, key = name.split(".", 1)
             params.setdefault(group, {})[key] = value
@@ -281,10 +303,20 @@ class Slave:
 
     # the usual sequence -----------------------------------------------------------------
     def set(self, values: dict) -> int:
-        vrs = [self.vr[n] for n in values]
-        arr = (ctypes.c_uint * len(vrs))(*vrs)
-        vals = (ctypes.c_double * len(vrs))(*[float(values[n]) for n in values])
-        return self.call("fmi2SetReal", arr, len(vrs), vals)
+        """fmi2SetReal of the Real variables among `values`, then fmi2SetInteger of the
+        Integer ones (the foundation's type); the first status that is not fmi2OK, if any."""
+        status = OK
+        for kind, call, ctype in (("Real", "fmi2SetReal", ctypes.c_double),
+                                  ("Integer", "fmi2SetInteger", ctypes.c_int)):
+            names = [n for n in values if self.kind[n] == kind]
+            if not names:
+                continue
+            arr = (ctypes.c_uint * len(names))(*[self.vr[n] for n in names])
+            cast = float if kind == "Real" else int
+            vals = (ctype * len(names))(*[cast(values[n]) for n in names])
+            got = self.call(call, arr, len(names), vals)
+            status = got if status == OK else status
+        return status
 
     def get(self, names) -> list[float]:
         reals = [n for n in names if self.kind[n] == "Real"]

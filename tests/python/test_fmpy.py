@@ -7,7 +7,8 @@ import pytest
 from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
-from conftest import PAPER_RELEASE, assert_matches, closed_form, closed_form_at
+from conftest import (PAPER_RELEASE, THREE_LAYERS, TWO_LAYERS, assert_matches, closed_form,
+                      closed_form_at)
 
 # The FMU and the command-line tool run the same closed form (the same modal amplitudes, the
 # same exact double-double stepping); they differ only in the last bits of the step sizes
@@ -27,6 +28,9 @@ NON_DEFAULT_CASES = {
     "asymmetric vehicle, release with velocities": ASYMMETRIC_RELEASE,
     "v=80, asymmetric, softer track": {"v": 80.0, "track.s": 5e7, "track.k": 4e4,
                                        "contact.kH": 2e3, **ASYMMETRIC_RELEASE},
+    # The foundation's FMU parameters reach the model as the parameter file's object does.
+    "two layers, v=80": {"v": 80.0, **TWO_LAYERS, **PAPER_RELEASE},
+    "three layers, asymmetric": {**THREE_LAYERS, **ASYMMETRIC_RELEASE},
 }
 
 

@@ -7,13 +7,16 @@ import re
 import numpy as np
 import pytest
 
-from conftest import ERROR, OK, PAPER_RELEASE, WARNING, assert_matches, closed_form, modes_json
+from conftest import (ERROR, OK, PAPER_RELEASE, THREE_LAYERS, TWO_LAYERS, WARNING, assert_matches,
+                      closed_form, modes_json)
 
 CASES = {
     "default": {},
     "v=80, asymmetric": {"v": 80.0, "vehicle.l1": 5.2, "vehicle.l2": 3.8, "vehicle.m2": 1700.0},
     "soft track, light damping": {"track.s": 4e7, "track.k": 1e3, "contact.kH": 0.0},
     "v=1000 (unstable)": {"v": 1000.0},
+    "two layers": TWO_LAYERS,
+    "three layers, v=80": {"v": 80.0, **THREE_LAYERS},
 }
 
 # The FMU and `trackvehicle modes` run the same spectrum solver on the same parameters, in two

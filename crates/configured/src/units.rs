@@ -37,6 +37,11 @@ pub const UNITS: &[Unit] = &[
         display: &[("t", 1e-3)],
     },
     Unit {
+        name: "kg/m",
+        base: [1, -1, 0, 0],
+        display: &[],
+    },
+    Unit {
         name: "kg/m3",
         base: [1, -3, 0, 0],
         display: &[],

@@ -111,7 +111,10 @@ pub struct Subgrade {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct LayerParameter {
     pub key: &'static str,
+    /// The full name: in errors and as the FMUs' parameter (`track.foundation.sp`).
+    pub name: &'static str,
     pub unit: &'static str,
+    pub display_unit: Option<&'static str>,
     pub range: (f64, f64),
     pub description: &'static str,
 }
@@ -121,53 +124,131 @@ pub struct LayerParameter {
 pub const LAYER_PARAMETERS: [LayerParameter; 8] = [
     LayerParameter {
         key: "sp",
+        name: "track.foundation.sp",
         unit: "N/m2",
+        display_unit: Some("MN/m2"),
         range: (1e6, 1e11),
         description: "rail pad stiffness per metre, both rails",
     },
     LayerParameter {
         key: "kp",
+        name: "track.foundation.kp",
         unit: "N.s/m2",
+        display_unit: Some("kN.s/m2"),
         range: (1e3, 1e7),
         description: "rail pad damping per metre, both rails",
     },
     LayerParameter {
         key: "ms",
+        name: "track.foundation.ms",
         unit: "kg/m",
+        display_unit: None,
         range: (1.0, 1e4),
         description: "sleeper mass per metre",
     },
     LayerParameter {
         key: "sb",
+        name: "track.foundation.sb",
         unit: "N/m2",
+        display_unit: Some("MN/m2"),
         range: (1e5, 1e10),
         description: "ballast stiffness per metre",
     },
     LayerParameter {
         key: "kb",
+        name: "track.foundation.kb",
         unit: "N.s/m2",
+        display_unit: Some("kN.s/m2"),
         range: (1e3, 1e7),
         description: "ballast damping per metre",
     },
     LayerParameter {
         key: "mb",
+        name: "track.foundation.mb",
         unit: "kg/m",
+        display_unit: None,
         range: (1.0, 1e5),
         description: "ballast mass per metre (three layers)",
     },
     LayerParameter {
         key: "sg",
+        name: "track.foundation.sg",
         unit: "N/m2",
+        display_unit: Some("MN/m2"),
         range: (1e5, 1e10),
         description: "subgrade stiffness per metre (three layers)",
     },
     LayerParameter {
         key: "kg",
+        name: "track.foundation.kg",
         unit: "N.s/m2",
+        display_unit: Some("kN.s/m2"),
         range: (0.0, 1e7),
         description: "subgrade damping per metre (three layers)",
     },
 ];
+
+/// The foundation as the FMUs set it: a type number (`track.foundation`: 0 the Winkler layer
+/// of track.s and track.k, 1 two layers, 2 three layers) and the eight layer values in the
+/// order of [`LAYER_PARAMETERS`] (`track.foundation.sp` ... `track.foundation.kg`), kept
+/// whatever the type, so that switching the type back and forth loses nothing.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FoundationChoice {
+    pub kind: i32,
+    pub values: [f64; 8],
+}
+
+impl Default for FoundationChoice {
+    /// The Winkler layer; the layer values those of [`Layers::typical_three_layer`] (with
+    /// type 1 its pads, sleepers and ballast on a rigid base: solved at 0, 30 and 80 m/s,
+    /// where [`Layers::typical_two_layer`]'s five with the subgrade's three put vehicle modes
+    /// behind the continuous spectrum at speed).
+    fn default() -> Self {
+        let t = Layers::typical_three_layer();
+        let g = t.subgrade.expect("three layers have a subgrade");
+        FoundationChoice {
+            kind: 0,
+            values: [t.sp, t.kp, t.ms, t.sb, t.kb, g.mb, g.sg, g.kg],
+        }
+    }
+}
+
+impl FoundationChoice {
+    /// The layers the type selects (None for the Winkler layer and for a type out of range,
+    /// which [`FoundationChoice::validate`] refuses).
+    pub fn layers(&self) -> Option<Layers> {
+        let [sp, kp, ms, sb, kb, mb, sg, kg] = self.values;
+        let two = Layers {
+            sp,
+            kp,
+            ms,
+            sb,
+            kb,
+            subgrade: None,
+        };
+        match self.kind {
+            1 => Some(two),
+            2 => Some(Layers {
+                subgrade: Some(Subgrade { mb, sg, kg }),
+                ..two
+            }),
+            _ => None,
+        }
+    }
+
+    /// The type is 0, 1 or 2 (the values are checked with the parameters, by name, where the
+    /// type uses them).
+    pub fn validate(&self) -> Result<(), ModelError> {
+        if (0..=2).contains(&self.kind) {
+            return Ok(());
+        }
+        Err(ModelError::InvalidParameter {
+            name: "track.foundation",
+            value: f64::from(self.kind),
+            allowed: "0 (winkler: track.s, track.k), 1 (two_layer: track.foundation.sp to .kb) or 2 (three_layer: .sp to .kg)".into(),
+        })
+    }
+}
 
 impl Foundation {
     /// The layered part, `None` for the Winkler layer.
@@ -292,21 +373,11 @@ impl Layers {
     /// (E I kappa^4 / (rho A) = sb / ms), and an undamped sleeper layer struck by a moving
     /// load would ring for ever behind it.
     pub fn validate(&self) -> Result<(), ModelError> {
-        const NAMES: [&str; 8] = [
-            "track.foundation.sp",
-            "track.foundation.kp",
-            "track.foundation.ms",
-            "track.foundation.sb",
-            "track.foundation.kb",
-            "track.foundation.mb",
-            "track.foundation.sg",
-            "track.foundation.kg",
-        ];
-        for ((value, par), name) in self.values().into_iter().zip(LAYER_PARAMETERS).zip(NAMES) {
+        for (value, par) in self.values().into_iter().zip(LAYER_PARAMETERS) {
             let (lo, hi) = par.range;
             if !(value.is_finite() && (lo..=hi).contains(&value)) {
                 return Err(ModelError::InvalidParameter {
-                    name,
+                    name: par.name,
                     value,
                     allowed: format!("{lo:e} to {hi:e} [{}] ({})", par.unit, par.description),
                 });
