@@ -1,5 +1,5 @@
 <?xml version="1.0" encoding="UTF-8"?>
-<fmiModelDescription fmiVersion="2.0" modelName="TrackVehicle" guid="{0d000523-dab4-a583-bbf2-ceaa26fce19d}" description="Railway track-vehicle in-plane dynamics in closed form: an infinite Euler-Bernoulli beam on a damped Winkler foundation or on rail pads, sleepers, ballast and subgrade (track.foundation), carrying a two-axle vehicle at constant speed (z positive down, SI units)" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
+<fmiModelDescription fmiVersion="2.0" modelName="TrackVehicle" guid="{398ab096-5ec7-962c-04ed-ff97021ed02b}" description="Railway track-vehicle in-plane dynamics in closed form: an infinite Euler-Bernoulli beam on a damped Winkler foundation or on rail pads, sleepers, ballast and subgrade (track.foundation), carrying a two-axle vehicle at constant speed (z positive down, SI units)" generationTool="trackvehicle 0.1.0 (Rust)" variableNamingConvention="structured" numberOfEventIndicators="0">
   <CoSimulation modelIdentifier="TrackVehicle" needsExecutionTool="false" canHandleVariableCommunicationStepSize="true" canInterpolateInputs="true" maxOutputDerivativeOrder="2" canRunAsynchronuously="false" canBeInstantiatedOnlyOncePerProcess="false" canNotUseMemoryManagementFunctions="true" canGetAndSetFMUstate="true" canSerializeFMUstate="true" providesDirectionalDerivative="true"/>
   <UnitDefinitions>
     <Unit name="m">
@@ -474,6 +474,18 @@
     <ScalarVariable name="track.foundation.kg" valueReference="126" description="subgrade damping per metre (three layers)" causality="parameter" variability="fixed" initial="exact">
       <Real unit="N.s/m2" displayUnit="kN.s/m2" min="0" max="10000000" start="104000"/>
     </ScalarVariable>
+    <ScalarVariable name="geometry.random.start" valueReference="127" description="start of the random profile in the track coordinate of contact1.x, -1e6 to 1e6 m (faded in and out by a raised cosine over a quarter of its longest wavelength, at most a quarter of the stretch)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1000000" max="1000000" start="20"/>
+    </ScalarVariable>
+    <ScalarVariable name="geometry.random.end" valueReference="128" description="end of the random profile, -1e6 to 1e6 m (after its start, at most 1e4 shortest wavelengths)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="-1000000" max="1000000" start="1020"/>
+    </ScalarVariable>
+    <ScalarVariable name="geometry.random.lambda_min" valueReference="129" description="shortest wavelength of the random profile, 0.1 to 1e3 m" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="0.1" max="1000" start="1"/>
+    </ScalarVariable>
+    <ScalarVariable name="geometry.random.lambda_max" valueReference="130" description="longest wavelength of the random profile, 1 to 1e4 m (above lambda_min)" causality="parameter" variability="fixed" initial="exact">
+      <Real unit="m" min="1" max="10000" start="120"/>
+    </ScalarVariable>
     <ScalarVariable name="modes.count" valueReference="0" description="number of zeros of the characteristic function in the search region (vehicle and track modes)" causality="calculatedParameter" variability="fixed" initial="calculated">
       <Integer/>
     </ScalarVariable>
@@ -485,6 +497,12 @@
     </ScalarVariable>
     <ScalarVariable name="track.foundation" valueReference="3" description="the rail's foundation: 0 the paper's Winkler layer (track.s, track.k), 1 two layers (rail pads, sleepers, ballast: track.foundation.sp to .kb), 2 three layers (and a ballast mass on the subgrade: .sp to .kg); docs/track.md" causality="parameter" variability="fixed" initial="exact">
       <Integer min="0" max="2" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="geometry.random.spectrum" valueReference="4" description="a random profile from a spectrum of vertical track irregularity: 0 none, 1 to 6 FRA class 1 (worst) to 6, 7 German low disturbance, 8 German high disturbance (the TrackIrregularity companion's spectra and synthesis: the same seed, the same harmonics; docs/track.md)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="8" start="0"/>
+    </ScalarVariable>
+    <ScalarVariable name="geometry.random.seed" valueReference="5" description="seed of the random profile's frequencies and phases, 0 to 2147483647 (the same seed, the same profile)" causality="parameter" variability="fixed" initial="exact">
+      <Integer min="0" max="2147483647" start="1"/>
     </ScalarVariable>
     <ScalarVariable name="initial.rail_static" valueReference="0" description="release with the rail at rest in its static bowl (the physical release) instead of the paper's rail that follows the eight modes; stepped by the forced response (docs/forced.md)" causality="parameter" variability="fixed" initial="exact">
       <Boolean start="false"/>
@@ -526,71 +544,71 @@
       <Unknown index="88" dependencies="91 92" dependenciesKind="fixed fixed"/>
       <Unknown index="89" dependencies="91 92" dependenciesKind="fixed fixed"/>
       <Unknown index="90" dependencies=""/>
-      <Unknown index="133" dependencies="91 92"/>
-      <Unknown index="134" dependencies="91 92"/>
+      <Unknown index="139" dependencies="91 92"/>
+      <Unknown index="140" dependencies="91 92"/>
     </Outputs>
     <InitialUnknowns>
-      <Unknown index="33" dependencies="1 2 3 4 5 120 122 123 125 126 131"/>
-      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="46" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="47" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="48" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="49" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="50" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="51" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="52" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="53" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="54" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="55" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="56" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="57" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="58" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="59" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="60" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="63" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="64" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="65" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
+      <Unknown index="33" dependencies="1 2 3 4 5 120 122 123 125 126 135"/>
+      <Unknown index="34" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="35" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="36" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="37" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="38" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="39" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="40" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="41" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="42" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="43" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="44" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="45" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="46" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="47" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="48" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="49" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="50" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="51" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="52" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="53" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="54" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="55" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="56" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="57" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="58" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="59" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="60" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="61" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="62" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="63" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="64" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="65" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
       <Unknown index="66" dependencies=""/>
-      <Unknown index="67" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
-      <Unknown index="68" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
-      <Unknown index="69" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 93 94 95 120 121 122 123 124 125 126 127 131 132"/>
-      <Unknown index="70" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
-      <Unknown index="71" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
-      <Unknown index="72" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 93 94 96 120 121 122 123 124 125 126 127 131 132"/>
-      <Unknown index="73" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
-      <Unknown index="74" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
-      <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
-      <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
-      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 93 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 129 130 131 132 135"/>
-      <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
-      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
-      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 94 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 129 130 131 132 135"/>
-      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
-      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
+      <Unknown index="67" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 135 138"/>
+      <Unknown index="68" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 135 138"/>
+      <Unknown index="69" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 93 94 95 120 121 122 123 124 125 126 127 135 138"/>
+      <Unknown index="70" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 135 138"/>
+      <Unknown index="71" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 135 138"/>
+      <Unknown index="72" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 93 94 96 120 121 122 123 124 125 126 127 135 138"/>
+      <Unknown index="73" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 135 138"/>
+      <Unknown index="74" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 135 138"/>
+      <Unknown index="75" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 135 138"/>
+      <Unknown index="76" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 135 138"/>
+      <Unknown index="77" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 93 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 133 134 135 136 137 138 141"/>
+      <Unknown index="78" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 135 138"/>
+      <Unknown index="79" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 135 138"/>
+      <Unknown index="80" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 94 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 133 134 135 136 137 138 141"/>
+      <Unknown index="81" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 135 138"/>
+      <Unknown index="82" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 135 138"/>
       <Unknown index="83" dependencies="7"/>
-      <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
-      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 129 130 131 132 135"/>
+      <Unknown index="84" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 135 138"/>
+      <Unknown index="85" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 133 134 135 136 137 138 141"/>
       <Unknown index="86" dependencies="8"/>
-      <Unknown index="87" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 131 132"/>
-      <Unknown index="88" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 129 130 131 132 135"/>
-      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 120 121 122 123 124 125 126 127 131 132"/>
-      <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 32 120 121 122 123 124 125 126 127 131 132"/>
-      <Unknown index="128" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 131"/>
-      <Unknown index="133" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 129 130 131 132 135"/>
-      <Unknown index="134" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 129 130 131 132 135"/>
+      <Unknown index="87" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 120 121 122 123 124 125 126 127 135 138"/>
+      <Unknown index="88" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 133 134 135 136 137 138 141"/>
+      <Unknown index="89" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 31 120 121 122 123 124 125 126 127 135 138"/>
+      <Unknown index="90" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 32 120 121 122 123 124 125 126 127 135 138"/>
+      <Unknown index="132" dependencies="1 2 3 4 5 6 7 8 10 11 12 13 14 15 16 17 19 20 21 120 121 122 123 124 125 126 127 135"/>
+      <Unknown index="139" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 133 134 135 136 137 138 141"/>
+      <Unknown index="140" dependencies="1 2 3 4 5 6 7 8 9 10 11 12 13 14 15 16 17 18 19 20 21 22 23 24 25 26 27 28 29 30 91 92 98 99 100 101 102 103 104 105 106 107 108 109 110 111 112 113 114 115 116 117 118 119 120 121 122 123 124 125 126 127 128 129 130 131 133 134 135 136 137 138 141"/>
     </InitialUnknowns>
   </ModelStructure>
 </fmiModelDescription>

@@ -323,6 +323,18 @@ macro_rules! layer {
     };
 }
 
+/// The whole-number row of `geometry::PARAMETERS[k]` (the random profile's spectrum and seed):
+/// an Integer parameter.
+macro_rules! geometry_whole {
+    ($k:literal) => {
+        Variable {
+            ty: ScalarType::Integer,
+            unit: None,
+            ..geometry!($k)
+        }
+    };
+}
+
 /// A wheelset's defect parameter: its full name, the wheelset (0, 1) and the row of
 /// `defects::DEFECT_PARAMETERS` (one table for every vehicle FMU).
 macro_rules! defect {
@@ -1003,7 +1015,7 @@ pub const INTEGERS: [Variable; 1] = [Variable {
 }];
 
 /// The Integer parameters, after the Integer outputs so that their value references stay.
-pub const INTEGER_PARAMETERS: [Variable; 3] = [
+pub const INTEGER_PARAMETERS: [Variable; 5] = [
     defect!("wheelset1.oor.order", 0, 4, ScalarType::Integer),
     defect!("wheelset2.oor.order", 1, 4, ScalarType::Integer),
     Variable {
@@ -1031,6 +1043,8 @@ pub const INTEGER_PARAMETERS: [Variable; 3] = [
         initial: NONE,
         step: NONE,
     },
+    geometry_whole!(10),
+    geometry_whole!(11),
 ];
 
 /// The String variables.
@@ -1049,7 +1063,7 @@ pub const STRINGS: [Variable; 1] = [Variable {
 }];
 
 /// Parameters added after the inputs, so that earlier value references stay.
-pub const LATE_PARAMETERS: [Variable; 31] = [
+pub const LATE_PARAMETERS: [Variable; 35] = [
     param!(
         "forced.band",
         "Hz",
@@ -1088,6 +1102,10 @@ pub const LATE_PARAMETERS: [Variable; 31] = [
     layer!(5),
     layer!(6),
     layer!(7),
+    geometry!(12),
+    geometry!(13),
+    geometry!(14),
+    geometry!(15),
 ];
 
 /// Number of Real variables.

@@ -273,6 +273,10 @@ fn rows(
                 EVERY_PARAMETER,
             );
             row.display_unit = g.display_unit;
+            if geometry::is_whole(i) {
+                row.ty = ScalarType::Integer;
+                row.unit = None;
+            }
             rows.push(row);
         }
         for (wheel, name) in train.wheels.iter().enumerate() {
@@ -1140,6 +1144,9 @@ impl FmuModel for ConfiguredVehicle {
                 Access::ModesCount => *o = self.solve()?.models.response.spectrum.count as i32,
                 &Access::Defect { wheel, k } if DEFECT_PARAMETERS[k].whole => {
                     *o = (DEFECT_PARAMETERS[k].get)(&self.setup.defects[wheel]) as i32
+                }
+                &Access::Geometry(i) if geometry::is_whole(i) => {
+                    *o = (geometry::PARAMETERS[i].get)(&self.setup.geometry) as i32
                 }
                 _ => return Err(wrong_type()),
             }

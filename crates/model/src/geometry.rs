@@ -194,6 +194,110 @@ impl Profile {
         Ok(Profile::hermite(start, end, pieces, f))
     }
 
+    /// A random profile (module docs): the TrackIrregularity companion's harmonics of
+    /// `r.spectrum` from `r.seed` ([`RANDOM_HARMONICS`] over [lambda_min, lambda_max]), faded
+    /// in over [start, start + T] and out over [end - T, end] by a raised cosine,
+    /// T = min(lambda_max, end - start) / 4, held as cubic Hermite pieces,
+    /// [`PIECES_PER_SHORTEST`] per shortest wavelength (value and slope exact at every
+    /// breakpoint; the harmonics advanced from node to node by complex rotation).
+    pub fn random(name: &str, r: &RandomProfile) -> Result<Profile, GeometryError> {
+        use trackvehicle_spectra::{synthesize, Spectrum};
+        let code = r.spectrum;
+        let spectrum = (code.fract() == 0.0)
+            .then(|| Spectrum::from_code(code as i32))
+            .flatten();
+        let Some(spectrum) = spectrum else {
+            return refuse(format!(
+                "{name}.spectrum = {code}: must be 1 to 6 (FRA class 1 to 6), 7 or 8 (German low, high disturbance), or 0 for none"
+            ));
+        };
+        if !(r.seed.fract() == 0.0 && (0.0..=2147483647.0).contains(&r.seed)) {
+            return refuse(format!(
+                "{name}.seed = {}: must be a whole number from 0 to 2147483647",
+                r.seed
+            ));
+        }
+        finite(&format!("{name}.start"), r.start)?;
+        finite(&format!("{name}.end"), r.end)?;
+        if r.end <= r.start {
+            return refuse(format!(
+                "{name}.end = {} m: must be after {name}.start ({} m)",
+                r.end, r.start
+            ));
+        }
+        positive(&format!("{name}.lambda_min"), r.lambda_min, "m")?;
+        if !(r.lambda_max.is_finite() && r.lambda_max > r.lambda_min) {
+            return refuse(format!(
+                "{name}.lambda_max = {} m: must be above {name}.lambda_min ({} m)",
+                r.lambda_max, r.lambda_min
+            ));
+        }
+        let span = r.end - r.start;
+        let shortest = span / r.lambda_min;
+        if shortest > MAX_SHORTEST {
+            return refuse(format!(
+                "{name}: {shortest:.3e} shortest wavelengths from {name}.start to {name}.end: at most {MAX_SHORTEST} (a shorter stretch or a longer {name}.lambda_min; longer stretches as a measured profile, geometry.file)"
+            ));
+        }
+        let harmonics = synthesize(
+            spectrum,
+            r.lambda_min,
+            r.lambda_max,
+            RANDOM_HARMONICS,
+            1.0,
+            r.seed as u32 as u64,
+        );
+        let n = ((shortest * PIECES_PER_SHORTEST as f64).ceil() as usize).max(1);
+        let h = span / n as f64;
+        // sum_n A_n e^{i (Omega_n x_k + phi_n)} at the nodes x_k = start + k h, by rotation:
+        // value the real part, slope the real part of i Omega_n times it.
+        let mut value = vec![0.0; n + 1];
+        let mut slope = vec![0.0; n + 1];
+        for c in &harmonics {
+            let step = C64::from_polar(1.0, c.omega * h);
+            let mut z = C64::from_polar(c.amplitude, c.omega * r.start + c.phase);
+            for k in 0..=n {
+                if k % 256 == 0 {
+                    // Re-seeded now and then: the rotation's rounding stays at 1e-14.
+                    let x = r.start + k as f64 * h;
+                    z = C64::from_polar(c.amplitude, c.omega * x + c.phase);
+                }
+                value[k] += z.re;
+                slope[k] -= c.omega * z.im;
+                z *= step;
+            }
+        }
+        let fade = 0.25 * r.lambda_max.min(span);
+        let window = |x: f64| -> [f64; 2] {
+            let u = (x - r.start).min(r.end - x);
+            if u >= fade {
+                return [1.0, 0.0];
+            }
+            let sign = if x - r.start <= r.end - x { 1.0 } else { -1.0 };
+            let a = std::f64::consts::PI / fade;
+            [0.5 * (1.0 - (a * u).cos()), sign * 0.5 * a * (a * u).sin()]
+        };
+        let nodes: Vec<(f64, [f64; 2])> = (0..=n)
+            .map(|k| {
+                let x = if k == n {
+                    r.end
+                } else {
+                    r.start + k as f64 * h
+                };
+                let [w, dw] = window(x);
+                (x, [w * value[k], dw * value[k] + w * slope[k]])
+            })
+            .collect();
+        for (x, [v, _]) in &nodes {
+            if v.abs() > R_LIMIT {
+                return refuse(format!(
+                    "{name}: the profile reaches {v:.3e} m at x = {x} m: beyond +-{R_LIMIT} m"
+                ));
+            }
+        }
+        Ok(Profile::hermite_nodes(&nodes))
+    }
+
     /// The dipped joint: two straight ramps of slope angle / 2 meeting at the joint, r =
     /// (angle / 2) (half_length - |x - joint|) within half_length of it (`angle` the total dip
     /// angle 2 alpha of the Jenkins formula [rad]; depth at the joint angle half_length / 2).
@@ -310,11 +414,17 @@ impl Profile {
                 a + (b - a) * k as f64 / n as f64
             }
         };
-        let pieces = (0..n)
-            .map(|k| {
-                let (x0, x1) = (at(k), at(k + 1));
+        let nodes: Vec<(f64, [f64; 2])> = (0..=n).map(|k| (at(k), f(at(k)))).collect();
+        Profile::hermite_nodes(&nodes)
+    }
+
+    /// The cubic Hermite interpolant through the nodes (x_k, [r, r']), x increasing.
+    fn hermite_nodes(nodes: &[(f64, [f64; 2])]) -> Profile {
+        let pieces = nodes
+            .windows(2)
+            .map(|w| {
+                let ((x0, [y0, d0]), (x1, [y1, d1])) = (w[0], w[1]);
                 let h = x1 - x0;
-                let ([y0, d0], [y1, d1]) = (f(x0), f(x1));
                 let s = (y1 - y0) / h;
                 Piece {
                     x0,
@@ -406,6 +516,15 @@ pub struct Features {
     pub sine_end: f64,
     pub sine_wavelength: f64,
     pub sine_amplitude: f64,
+    /// Random profile: the spectrum's code (0 none, 1 to 6 FRA class 1 to 6, 7 and 8 German
+    /// low and high disturbance), the seed, start and end [m], shortest and longest
+    /// wavelength [m].
+    pub random_spectrum: f64,
+    pub random_seed: f64,
+    pub random_start: f64,
+    pub random_end: f64,
+    pub random_lambda_min: f64,
+    pub random_lambda_max: f64,
 }
 
 impl Default for Features {
@@ -421,6 +540,12 @@ impl Default for Features {
             sine_end: 120.0,
             sine_wavelength: 10.0,
             sine_amplitude: 0.0,
+            random_spectrum: 0.0,
+            random_seed: 1.0,
+            random_start: 20.0,
+            random_end: 1020.0,
+            random_lambda_min: 1.0,
+            random_lambda_max: 120.0,
         }
     }
 }
@@ -428,7 +553,10 @@ impl Default for Features {
 impl Features {
     /// Whether every feature is absent.
     pub fn is_flat(&self) -> bool {
-        self.dip_depth == 0.0 && self.joint_angle == 0.0 && self.sine_amplitude == 0.0
+        self.dip_depth == 0.0
+            && self.joint_angle == 0.0
+            && self.sine_amplitude == 0.0
+            && self.random_spectrum == 0.0
     }
 
     /// The sum of the features present, each parameter within its range in [`PARAMETERS`].
@@ -476,6 +604,22 @@ impl Features {
                 .map_err(invalid)?,
             );
         }
+        if self.random_spectrum != 0.0 {
+            parts.push(
+                Profile::random(
+                    "geometry.random",
+                    &RandomProfile {
+                        spectrum: self.random_spectrum,
+                        seed: self.random_seed,
+                        start: self.random_start,
+                        end: self.random_end,
+                        lambda_min: self.random_lambda_min,
+                        lambda_max: self.random_lambda_max,
+                    },
+                )
+                .map_err(invalid)?,
+            );
+        }
         Ok(match parts.len() {
             0 => Profile::flat(),
             1 => parts.remove(0),
@@ -500,7 +644,7 @@ pub struct FeatureParameter {
 }
 
 /// The `geometry.*` parameters, in table order.
-pub const PARAMETERS: [FeatureParameter; 10] = [
+pub const PARAMETERS: [FeatureParameter; 16] = [
     FeatureParameter {
         name: "geometry.dip.x",
         unit: "m",
@@ -591,7 +735,87 @@ pub const PARAMETERS: [FeatureParameter; 10] = [
         get: |f| f.sine_amplitude,
         set: |f, x| f.sine_amplitude = x,
     },
+    FeatureParameter {
+        name: "geometry.random.spectrum",
+        unit: "1",
+        display_unit: None,
+        description: "a random profile from a spectrum of vertical track irregularity: 0 none, 1 to 6 FRA class 1 (worst) to 6, 7 German low disturbance, 8 German high disturbance (the TrackIrregularity companion's spectra and synthesis: the same seed, the same harmonics; docs/track.md)",
+        range: (0.0, 8.0),
+        get: |f| f.random_spectrum,
+        set: |f, x| f.random_spectrum = x,
+    },
+    FeatureParameter {
+        name: "geometry.random.seed",
+        unit: "1",
+        display_unit: None,
+        description: "seed of the random profile's frequencies and phases, 0 to 2147483647 (the same seed, the same profile)",
+        range: (0.0, 2147483647.0),
+        get: |f| f.random_seed,
+        set: |f, x| f.random_seed = x,
+    },
+    FeatureParameter {
+        name: "geometry.random.start",
+        unit: "m",
+        display_unit: None,
+        description: "start of the random profile in the track coordinate of contact1.x, -1e6 to 1e6 m (faded in and out by a raised cosine over a quarter of its longest wavelength, at most a quarter of the stretch)",
+        range: (-1e6, 1e6),
+        get: |f| f.random_start,
+        set: |f, x| f.random_start = x,
+    },
+    FeatureParameter {
+        name: "geometry.random.end",
+        unit: "m",
+        display_unit: None,
+        description: "end of the random profile, -1e6 to 1e6 m (after its start, at most 1e4 shortest wavelengths)",
+        range: (-1e6, 1e6),
+        get: |f| f.random_end,
+        set: |f, x| f.random_end = x,
+    },
+    FeatureParameter {
+        name: "geometry.random.lambda_min",
+        unit: "m",
+        display_unit: None,
+        description: "shortest wavelength of the random profile, 0.1 to 1e3 m",
+        range: (0.1, 1e3),
+        get: |f| f.random_lambda_min,
+        set: |f, x| f.random_lambda_min = x,
+    },
+    FeatureParameter {
+        name: "geometry.random.lambda_max",
+        unit: "m",
+        display_unit: None,
+        description: "longest wavelength of the random profile, 1 to 1e4 m (above lambda_min)",
+        range: (1.0, 1e4),
+        get: |f| f.random_lambda_max,
+        set: |f, x| f.random_lambda_max = x,
+    },
 ];
+
+/// Whether `PARAMETERS[k]` takes whole numbers (the FMUs' Integer parameters).
+pub fn is_whole(k: usize) -> bool {
+    matches!(
+        PARAMETERS[k].name,
+        "geometry.random.spectrum" | "geometry.random.seed"
+    )
+}
+
+/// The random profile's settings ([`Features`]' `random_*`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct RandomProfile {
+    pub spectrum: f64,
+    pub seed: f64,
+    pub start: f64,
+    pub end: f64,
+    pub lambda_min: f64,
+    pub lambda_max: f64,
+}
+
+/// Harmonics of the built-in random profile (the TrackIrregularity companion's default).
+pub const RANDOM_HARMONICS: usize = 1000;
+/// Hermite pieces per shortest wavelength of the random profile.
+pub const PIECES_PER_SHORTEST: usize = 16;
+/// The most shortest wavelengths a random profile may span.
+pub const MAX_SHORTEST: f64 = 1e4;
 
 /// What the wheels see of a profile: each wheel at x_j(t) = X_j + v t (the `contactN.x`
 /// output's frame), its irregularity an input of the forced response.

@@ -22,7 +22,7 @@
 
 pub mod contact;
 pub mod profile;
-pub mod spectra;
+pub use trackvehicle_spectra as spectra;
 pub mod variables;
 
 use contact::Contact;

@@ -1,5 +1,7 @@
 //! Power spectral densities of the vertical track irregularity (longitudinal level) and their
-//! synthesis as a sum of cosines.
+//! synthesis as a sum of cosines: one implementation for the model's built-in random profile
+//! (`trackvehicle-model`, geometry.rs) and the TrackIrregularity companion, so that the same
+//! seed gives the same harmonics in both.
 //!
 //! **Convention.** Omega is the spatial angular frequency [rad/m] (Omega = 2 pi / wavelength);
 //! every spectrum is **one-sided**, S(Omega) in m^2/(rad/m) on 0 < Omega < infinity, so that the
@@ -35,6 +37,8 @@
 //! A_n^2 / 2 is S(Omega_n) dOmega, an unbiased sample of the band integral of the bin. Random
 //! frequencies (rather than bin centres) keep the profile from repeating with the period
 //! 2 pi / dOmega.
+
+#![forbid(unsafe_code)]
 
 /// A vertical-profile spectrum.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -253,7 +257,7 @@ mod tests {
 
     /// The standard deviation of sum_n S(Omega_n) dOmega, Omega_n uniform in bin n: the square
     /// root of the sum over the bins of dOmega^2 Var S(U) = dOmega int S^2 - (int S)^2.
-    pub(crate) fn synthesis_spread(s: Spectrum, lambda_min: f64, lambda_max: f64, n: usize) -> f64 {
+    pub fn synthesis_spread(s: Spectrum, lambda_min: f64, lambda_max: f64, n: usize) -> f64 {
         let tau = std::f64::consts::TAU;
         let (a, b) = (tau / lambda_max, tau / lambda_min);
         let dw = (b - a) / n as f64;
