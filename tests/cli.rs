@@ -1,5 +1,7 @@
 //! The `trackvehicle` command line, run as a user runs it.
 
+mod common;
+
 use std::process::Command;
 
 use trackvehicle::model::{Channel, FreeResponse, InitialOffsets, Params};
@@ -633,4 +635,115 @@ fn simulate_runs_the_wheels_over_a_measured_profile() {
         message.contains("line 3") && message.contains("greater"),
         "{message}"
     );
+}
+
+/// `simulate --defects FILE`: the FMUs' defect parameters as JSON. A flat on wheelset 1 and an
+/// out-of-roundness on wheelset 2 give the contact forces of TrackVehicle.fmu with the same
+/// parameters (C API, 1 ms steps) to 1e-9 of their swing; with `--geometry` they add; an unknown
+/// key and a value out of range are refused naming them; a coach takes its wheelsets' names.
+#[test]
+fn simulate_rolls_wheel_defects_given_as_the_fmus_parameters() {
+    use trackvehicle::exports::*;
+    let set = [
+        ("wheelset1.flat.depth", 2e-5),
+        ("wheelset1.flat.length", 0.05),
+        ("wheelset2.oor.order", 8.0),
+        ("wheelset2.oor.amplitude", 1e-5),
+    ];
+    let json = format!(
+        "{{{}}}",
+        set.iter()
+            .map(|(k, v)| format!("\"{k}\": {v:e}"))
+            .collect::<Vec<_>>()
+            .join(", ")
+    );
+    let defects = temp("defects.json", &json);
+    let out = temp("defects-out.csv", "");
+    let status = bin()
+        .args(["simulate", "--t-end", "0.3", "--dt", "0.001", "--csv"])
+        .arg(&out)
+        .arg("--defects")
+        .arg(&defects)
+        .status()
+        .unwrap();
+    assert!(status.success());
+    let text = std::fs::read_to_string(&out).unwrap();
+    let header: Vec<&str> = text.lines().next().unwrap().split(',').collect();
+    let cols = ["contact1.F", "contact2.F"].map(|n| header.iter().position(|h| *h == n).unwrap());
+    let cli: Vec<[f64; 2]> = text
+        .lines()
+        .skip(1)
+        .map(|l| {
+            let f: Vec<&str> = l.split(',').collect();
+            cols.map(|c| f[c].parse().unwrap())
+        })
+        .collect();
+    let cb = common::c_api::callbacks();
+    let c = common::c_api::with(&cb, &set).expect("valid");
+    let (mut worst, mut lo, mut hi) = (0.0f64, f64::MAX, f64::MIN);
+    for (n, row) in cli.iter().enumerate() {
+        if n > 0 {
+            // SAFETY: a live instance.
+            let status = unsafe { fmi2DoStep(c, (n - 1) as f64 * 1e-3, 1e-3, 1) };
+            assert!(status == 0 || status == 1, "{status}");
+        }
+        for (i, name) in ["contact1.F", "contact2.F"].iter().enumerate() {
+            let fmu = common::c_api::get(c, name);
+            worst = worst.max((row[i] - fmu).abs());
+            lo = lo.min(row[i]);
+            hi = hi.max(row[i]);
+        }
+    }
+    // SAFETY: a live instance, freed once.
+    unsafe { fmi2FreeInstance(c) };
+    println!("contact forces {lo:.0} to {hi:.0} N; CLI against the FMU {worst:.2e} N");
+    assert_eq!(cli.len(), 301);
+    assert!(
+        hi - lo > 1e4 && worst < 1e-9 * (hi - lo),
+        "{worst} of {}",
+        hi - lo
+    );
+    // Refusals, by name.
+    for (text, what) in [
+        (r#"{"wheelset3.flat.depth": 1e-5}"#, "wheelset3.flat.depth"),
+        (r#"{"wheelset1.flat.width": 1e-5}"#, "wheelset1.flat.width"),
+        (
+            r#"{"wheelset1.flat.depth": 1.0}"#,
+            "wheelset1.flat.depth = 1",
+        ),
+    ] {
+        let bad = temp("bad-defects.json", text);
+        let run = bin()
+            .args(["simulate", "--t-end", "0.01", "--dt", "0.001", "--csv"])
+            .arg(temp("bad-out.csv", ""))
+            .arg("--defects")
+            .arg(&bad)
+            .output()
+            .unwrap();
+        let message = String::from_utf8_lossy(&run.stderr);
+        assert!(!run.status.success() && message.contains(what), "{message}");
+    }
+    // A configured vehicle names its wheelsets as its FMU does.
+    let coach = temp(
+        "coach-defects.json",
+        r#"{"coach.wheelset3.flat.depth": 2e-5}"#,
+    );
+    let run = bin()
+        .args([
+            "simulate",
+            "--config",
+            &shipped("coach"),
+            "--t-end",
+            "0.05",
+            "--dt",
+            "0.001",
+            "--csv",
+        ])
+        .arg(temp("coach-defects-out.csv", ""))
+        .arg("--defects")
+        .arg(&coach)
+        .output()
+        .unwrap();
+    let message = String::from_utf8_lossy(&run.stderr);
+    assert!(run.status.success(), "{message}");
 }

@@ -26,6 +26,7 @@ use clap::builder::PossibleValuesParser;
 use clap::{Parser, Subcommand};
 
 use trackvehicle::model::config::TrainConfig;
+use trackvehicle::model::defects::{Defect, WheelDefect, DEFECT_PARAMETERS};
 use trackvehicle::model::diagnosis::explain;
 use trackvehicle::model::forced::exact::ExactModel;
 use trackvehicle::model::forced::realization::PROBE;
@@ -94,6 +95,13 @@ enum Command {
         /// a wheel crosses and added to the free one.
         #[arg(long, value_name = "FILE")]
         geometry: Option<String>,
+        /// Wheel defects as JSON: the FMUs' parameter names and values, e.g.
+        /// {"wheelset1.flat.depth": 2e-5, "wheelset1.flat.length": 0.05, "wheelset2.oor.order":
+        /// 8, "wheelset2.oor.amplitude": 1e-5} (a configuration's wheelsets by their names;
+        /// missing keys take the FMUs' defaults; docs/track.md). Stepped exactly, like
+        /// --geometry, with which they add.
+        #[arg(long, value_name = "FILE")]
+        defects: Option<String>,
     },
     /// The exact frequency response from an input to an output (and with --model the stepped
     /// model's), log-spaced, as CSV.
@@ -578,9 +586,47 @@ struct Driven<'a> {
 }
 
 impl Driven<'_> {
-    /// The profile of `--geometry FILE`.
-    fn profile(path: &str) -> Result<Profile, Failure> {
-        Profile::from_csv(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))
+    /// The profile of `--geometry FILE`, or none.
+    fn profile(path: Option<&str>) -> Result<Profile, Failure> {
+        match path {
+            Some(path) => Profile::from_csv(&read(path)?).or_else(|e| fail(format!("{path}: {e}"))),
+            None => Ok(Profile::flat()),
+        }
+    }
+
+    /// The wheel defects of `--defects FILE` for the wheelsets `names` (the FMUs' parameter
+    /// names `<wheelset>.<suffix>` of `defects::DEFECT_PARAMETERS`), one per wheel; empty
+    /// without the option.
+    fn defects(path: Option<&str>, names: &[String]) -> Result<Vec<Option<WheelDefect>>, Failure> {
+        let Some(path) = path else {
+            return Ok(Vec::new());
+        };
+        let map: std::collections::BTreeMap<String, f64> =
+            serde_json::from_str(&read(path)?).or_else(|e| fail(format!("{path}: {e}")))?;
+        let mut defects = vec![Defect::default(); names.len()];
+        for (key, value) in map {
+            let found = names.iter().enumerate().find_map(|(j, name)| {
+                let suffix = key.strip_prefix(name.as_str())?.strip_prefix('.')?;
+                DEFECT_PARAMETERS
+                    .iter()
+                    .find(|p| p.suffix == suffix)
+                    .map(|p| (j, p))
+            });
+            let Some((j, p)) = found else {
+                let suffixes: Vec<&str> = DEFECT_PARAMETERS.iter().map(|p| p.suffix).collect();
+                return fail(format!(
+                    "{path}: \"{key}\" is not a wheel defect parameter; they are <wheelset>.<{}> with the wheelsets {}",
+                    suffixes.join("|"),
+                    names.join(", ")
+                ));
+            };
+            (p.set)(&mut defects[j], value);
+        }
+        names
+            .iter()
+            .zip(&defects)
+            .map(|(name, d)| d.build(name).or_else(|e| fail(format!("{path}: {e}"))))
+            .collect()
     }
 
     /// Steps from t to t + h through every sample a wheel crosses.
@@ -604,13 +650,36 @@ impl Driven<'_> {
     }
 }
 
+/// What `simulate` rolls over: a measured profile (`--geometry`) and wheel defects
+/// (`--defects`).
+#[derive(Clone, Copy)]
+struct Track<'a> {
+    geometry: Option<&'a str>,
+    defects: Option<&'a str>,
+}
+
+impl Track<'_> {
+    fn any(&self) -> bool {
+        self.geometry.is_some() || self.defects.is_some()
+    }
+
+    /// The options given, for messages.
+    fn options(&self) -> &'static str {
+        match (self.geometry, self.defects) {
+            (Some(_), Some(_)) => "--geometry and --defects need",
+            (None, Some(_)) => "--defects needs",
+            _ => "--geometry needs",
+        }
+    }
+}
+
 fn simulate(
     arg: &ParamsArg,
     t_end: f64,
     dt: f64,
     initial: Option<&str>,
     out_path: &str,
-    geometry: Option<&str>,
+    track: Track<'_>,
 ) -> Result<(), Failure> {
     let steps = (t_end / dt).round();
     if steps > 1e8 {
@@ -621,7 +690,7 @@ fn simulate(
     if let Some(path) = arg.config.as_deref() {
         let c = configuration(Some(path))?;
         if c.wagon_params(&Params::default()).is_err() {
-            return simulate_train(arg, &c, steps as u64, dt, initial, out_path, geometry);
+            return simulate_train(arg, &c, steps as u64, dt, initial, out_path, track);
         }
     }
     let p = params(arg)?;
@@ -632,21 +701,22 @@ fn simulate(
         None => InitialOffsets::default(),
     };
     let response = FreeResponse::new(&p, &initial).or_else(|e| fail(explain(&p, e).to_string()))?;
-    let forced = match geometry {
-        Some(_) => Some(
+    let forced = match track.any() {
+        true => Some(
             ForcedResponse::new(&p, 0.0, response.spectrum.is_unstable())
-                .or_else(|e| fail(format!("--geometry needs the forced response: {e}")))?,
+                .or_else(|e| fail(format!("{} the forced response: {e}", track.options())))?,
         ),
-        None => None,
+        false => None,
     };
-    let mut driven = match (geometry, &forced) {
-        (Some(file), Some(f)) => {
+    let mut driven = match &forced {
+        Some(f) => {
+            let names = ["wheelset1".to_string(), "wheelset2".to_string()];
             let path = WheelPath {
-                profile: Driven::profile(file)?,
+                profile: Driven::profile(track.geometry)?,
                 wheel_x: p.oriented_lengths().to_vec(),
                 input: vec![Input::Irregularity1.index(), Input::Irregularity2.index()],
                 v: p.v,
-                ..Default::default()
+                defects: Driven::defects(track.defects, &names)?,
             };
             let start = path.inputs_at(&Inputs::zeros(INPUTS), 0.0);
             let mut u = [0.0; INPUTS];
@@ -704,7 +774,7 @@ fn simulate_train(
     dt: f64,
     initial: Option<&str>,
     out_path: &str,
-    geometry: Option<&str>,
+    track: Track<'_>,
 ) -> Result<(), Failure> {
     use trackvehicle::model::forced::continuum::FitSettings;
     use trackvehicle::model::train::{TrainForced, TrainInput, TrainResponse};
@@ -736,22 +806,23 @@ fn simulate_train(
     }
     let response = TrainResponse::new(&train, &p, &offsets).or_else(|e| fail(e.to_string()))?;
     let channels = train.channels();
-    let forced = match geometry {
-        Some(_) if train.inputs().is_empty() || c.vehicles.len() > 1 => {
+    let forced = match track.any() {
+        true if train.inputs().is_empty() || c.vehicles.len() > 1 => {
             return fail(format!(
-                "--geometry needs the forced response, which {} (a train of several vehicles) \
+                "{} the forced response, which {} (a train of several vehicles) \
                  does not have yet (docs/vehicles.md, \"The forced response of any vehicle\")",
+                track.options(),
                 c.name
             ))
         }
-        Some(_) => Some(
+        true => Some(
             TrainForced::new(&train, &p, false, &FitSettings::default())
-                .or_else(|e| fail(format!("--geometry needs the forced response: {e}")))?,
+                .or_else(|e| fail(format!("{} the forced response: {e}", track.options())))?,
         ),
-        None => None,
+        false => None,
     };
-    let mut driven = match (geometry, &forced) {
-        (Some(file), Some(f)) => {
+    let mut driven = match &forced {
+        Some(f) => {
             let input = (0..train.wheels.len())
                 .map(|wheel| {
                     let i = TrainInput::Irregularity { wheel };
@@ -762,11 +833,11 @@ fn simulate_train(
                 })
                 .collect();
             let path = WheelPath {
-                profile: Driven::profile(file)?,
+                profile: Driven::profile(track.geometry)?,
                 wheel_x: train.wheel_x.clone(),
                 input,
                 v: p.v,
-                ..Default::default()
+                defects: Driven::defects(track.defects, &train.wheels)?,
             };
             let start = path.inputs_at(&Inputs::zeros(f.inputs.len()), 0.0);
             Some(Driven {
@@ -1017,13 +1088,17 @@ fn run(command: Command) -> Result<(), Failure> {
             initial,
             csv,
             geometry,
+            defects,
         } => simulate(
             &params,
             t_end,
             dt,
             initial.as_deref(),
             &csv,
-            geometry.as_deref(),
+            Track {
+                geometry: geometry.as_deref(),
+                defects: defects.as_deref(),
+            },
         ),
         Command::Frf {
             params,
