@@ -1,6 +1,7 @@
 //! Criterion benchmarks of the physics core: the spectrum solve for the default parameters
 //! (all zeros, count proof, mode vectors), the free-response set-up, the building blocks of the
-//! characteristic function, and one exact modal step with every output.
+//! characteristic function, one exact modal step with every output, the forced response, the
+//! geometry, trains and the layered foundations.
 
 use criterion::{black_box, criterion_group, criterion_main, Criterion};
 use num_complex::Complex64 as C64;
@@ -296,6 +297,36 @@ fn trains(c: &mut Criterion) {
     g.finish();
 }
 
+/// The layered foundations (docs/performance.md, "Layered foundations"): one factorisation of
+/// N(lambda; w), the cut's extent, the wagon's spectrum with its count and the forced
+/// response's start-up (500 Hz band), on the typical two- and three-layer tracks at 30 m/s.
+fn layered(c: &mut Criterion) {
+    use trackvehicle::model::forced::ForcedResponse;
+    use trackvehicle::model::foundation::Layers;
+    let mut g = c.benchmark_group("layered");
+    g.sample_size(10);
+    for (name, layers) in [
+        ("two_layer", Layers::typical_two_layer()),
+        ("three_layer", Layers::typical_three_layer()),
+    ] {
+        let mut p = Params::default();
+        p.track.layers = Some(layers);
+        let beam = MovingBeam::new(&p);
+        let w = C64::new(-34.0, 290.0);
+        g.bench_function(format!("{name} factor"), |b| {
+            b.iter(|| beam.factor(black_box(w)).unwrap())
+        });
+        g.bench_function(format!("{name} cut"), |b| b.iter(|| black_box(&beam).cut()));
+        g.bench_function(format!("{name} spectrum at 30 m/s"), |b| {
+            b.iter(|| Spectrum::solve(black_box(&p)).unwrap())
+        });
+        g.bench_function(format!("{name} forced start-up at 30 m/s"), |b| {
+            b.iter(|| ForcedResponse::new(black_box(&p), 0.0, false).unwrap())
+        });
+    }
+    g.finish();
+}
+
 criterion_group!(
     benches,
     spectrum,
@@ -303,6 +334,7 @@ criterion_group!(
     stepping,
     forced,
     geometry,
-    trains
+    trains,
+    layered
 );
 criterion_main!(benches);
