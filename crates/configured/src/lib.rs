@@ -43,6 +43,7 @@ use trackvehicle_model::config::{NamedField, TrainConfig};
 use trackvehicle_model::defects::{Defect, DEFECT_PARAMETERS};
 use trackvehicle_model::forced::continuum::FitSettings;
 use trackvehicle_model::forced::stepper::{ForcedState, Inputs};
+use trackvehicle_model::foundation::{FoundationChoice, LAYER_PARAMETERS};
 use trackvehicle_model::geometry::{self, Features, WheelPath};
 use trackvehicle_model::response::RawModalState;
 use trackvehicle_model::train::{
@@ -83,6 +84,10 @@ pub enum Access {
         wheel: usize,
         k: usize,
     },
+    /// The foundation's type `track.foundation` (an Integer: 0 Winkler, 1 two layers, 2 three).
+    FoundationKind,
+    /// The layer value `foundation::LAYER_PARAMETERS[k]` (`track.foundation.sp`, ...).
+    Layer(usize),
 }
 
 /// What one configuration defines: its structure, its default values and its table. Interned:
@@ -312,10 +317,23 @@ fn rows(
         display_unit: Some("km/h"),
         access: Access::VCritical,
         group: None,
-        // v_cr = (4 E I s / (rho A)^2)^(1/4): not the foundation's damping.
+        // v_cr = (4 E I s / (rho A)^2)^(1/4), on the layers their masses and springs: not the
+        // foundation's damping.
         initial: Dependencies {
             groups: &[],
-            names: &["track.rho", "track.A", "track.I", "track.E", "track.s"],
+            names: &[
+                "track.rho",
+                "track.A",
+                "track.I",
+                "track.E",
+                "track.s",
+                "track.foundation",
+                "track.foundation.sp",
+                "track.foundation.ms",
+                "track.foundation.sb",
+                "track.foundation.mb",
+                "track.foundation.sg",
+            ],
             kind: None,
         },
         step: Dependencies::NONE,
@@ -455,6 +473,29 @@ fn rows(
             step: Dependencies::NONE,
         });
     }
+    // The foundation (appended, so that the rows before keep their value references).
+    let mut kind = parameter(
+        "track.foundation".to_string(),
+        "1",
+        "the rail's foundation as in TrackVehicle.fmu: 0 the Winkler layer (track.s, track.k), 1 two layers (track.foundation.sp to .kb), 2 three layers (.sp to .kg); docs/track.md".to_string(),
+        Access::FoundationKind,
+        BEAM,
+    );
+    kind.ty = ScalarType::Integer;
+    kind.unit = None;
+    kind.display_unit = None;
+    rows.push(kind);
+    for (k, l) in LAYER_PARAMETERS.iter().enumerate() {
+        let mut row = parameter(
+            l.name.to_string(),
+            l.unit,
+            l.description.to_string(),
+            Access::Layer(k),
+            BEAM,
+        );
+        row.display_unit = l.display_unit;
+        rows.push(row);
+    }
     rows
 }
 
@@ -509,6 +550,8 @@ struct Setup {
     geometry: Features,
     /// Each wheel's (wheelset's) defects.
     defects: Vec<Defect>,
+    /// The foundation's type and layer values, kept in step with `params.track.layers`.
+    foundation: FoundationChoice,
 }
 
 /// What a setup solves to: the free response and, for a configuration with inputs, the
@@ -592,6 +635,7 @@ impl ConfiguredVehicle {
                 offsets: vec![0.0; 2 * def.train.dofs.len()],
                 geometry: Features::default(),
                 defects: vec![Defect::default(); def.train.wheels.len()],
+                foundation: FoundationChoice::default(),
             },
             solved: None,
             failed: None,
@@ -684,6 +728,7 @@ impl ConfiguredVehicle {
             };
             FmuError::Model(format!("invalid {name}{}", e.message))
         })?;
+        s.foundation.validate().map_err(model_error)?;
         s.params.validate_ranges().map_err(model_error)?;
         let n = self.def.train.dofs.len();
         for (i, x) in s.offsets.iter().enumerate() {
@@ -844,6 +889,8 @@ fn is_parameter(a: &Access) -> bool {
             | Access::Initial(_)
             | Access::Geometry(_)
             | Access::Defect { .. }
+            | Access::FoundationKind
+            | Access::Layer(_)
     )
 }
 
@@ -865,6 +912,7 @@ impl ConfiguredVehicle {
             Access::Initial(i) => self.setup.offsets[i],
             Access::Geometry(i) => (geometry::PARAMETERS[i].get)(&self.setup.geometry),
             Access::Defect { wheel, k } => (DEFECT_PARAMETERS[k].get)(&self.setup.defects[wheel]),
+            Access::Layer(k) => self.setup.foundation.values[k],
             _ => 0.0,
         };
         let seed: Vec<(Access, f64, f64)> = knowns
@@ -1127,6 +1175,9 @@ impl FmuModel for ConfiguredVehicle {
                 Access::VCritical => self.solve()?.models.response.spectrum.critical_velocity,
                 Access::Channel(c) => self.current_outputs()?[c],
                 Access::Input(i) => self.inputs.u[i],
+                Access::Layer(k) => self.setup.foundation.values[k],
+                // (As the Integer defect parameters are: the glue reads by the table's type.)
+                Access::FoundationKind => f64::from(self.setup.foundation.kind),
                 Access::ModesCount | Access::Lost(_) => return Err(wrong_type()),
             };
         }
@@ -1148,6 +1199,7 @@ impl FmuModel for ConfiguredVehicle {
                 &Access::Geometry(i) if geometry::is_whole(i) => {
                     *o = (geometry::PARAMETERS[i].get)(&self.setup.geometry) as i32
                 }
+                Access::FoundationKind => *o = self.setup.foundation.kind,
                 _ => return Err(wrong_type()),
             }
         }
@@ -1180,6 +1232,8 @@ impl FmuModel for ConfiguredVehicle {
             Access::Field(i) => self.def.fields[i].range,
             Access::Geometry(i) => Some(geometry::PARAMETERS[i].range),
             Access::Defect { k, .. } => Some(DEFECT_PARAMETERS[k].range),
+            Access::FoundationKind => Some((0.0, 2.0)),
+            Access::Layer(k) => Some(LAYER_PARAMETERS[k].range),
             Access::Initial(i) => {
                 let limit = if i < self.def.train.dofs.len() {
                     OFFSET_LIMIT
@@ -1220,6 +1274,22 @@ impl FmuModel for ConfiguredVehicle {
             Access::Geometry(i) => (geometry::PARAMETERS[i].set)(&mut self.setup.geometry, x),
             Access::Defect { wheel, k } => {
                 (DEFECT_PARAMETERS[k].set)(&mut self.setup.defects[wheel], x)
+            }
+            Access::FoundationKind | Access::Layer(_) => {
+                let f = &mut self.setup.foundation;
+                match *row {
+                    // (Out of range, kept as given and refused at the setup's validation.)
+                    Access::FoundationKind => {
+                        f.kind = if x.is_finite() && x.abs() < 1e9 {
+                            x as i32
+                        } else {
+                            i32::MAX
+                        }
+                    }
+                    Access::Layer(k) => f.values[k] = x,
+                    _ => {}
+                }
+                self.setup.params.track.layers = f.layers();
             }
             // Before the release it changes the release (built with it at
             // fmi2ExitInitializationMode); after, it acts from the state's time on.
@@ -1629,6 +1699,8 @@ mod tests {
                     Access::Initial(_) => 0.0,
                     Access::Geometry(i) => (geometry::PARAMETERS[i].get)(&Features::default()),
                     Access::Defect { k, .. } => (DEFECT_PARAMETERS[k].get)(&Defect::default()),
+                    Access::Layer(k) => FoundationChoice::default().values[k],
+                    Access::FoundationKind => 0.0,
                     _ => unreachable!("parameters only"),
                 };
                 assert_eq!(x[0], expected, "{name}: {}", v.name);
@@ -1711,6 +1783,47 @@ mod refusals {
         }
     }
 
+    /// The foundation's parameters (`track.foundation`, `track.foundation.*`, as in
+    /// TrackVehicle.fmu): the freight wagon on the typical two-layer track solves with the
+    /// layered track's critical velocity and its vehicle modes; an unknown type and a layer
+    /// value out of range are refused naming them.
+    #[test]
+    fn the_foundation_parameters_put_the_vehicle_on_the_layers() {
+        use trackvehicle_model::foundation::Layers;
+        let two = Layers::typical_two_layer();
+        let mut m = freight();
+        m.set(&Access::FoundationKind, Value::Integer(1));
+        for (l, x) in LAYER_PARAMETERS.iter().zip(two.values()) {
+            set(&mut m, l.name, x);
+        }
+        m.exit_initialization(&Quiet).expect("solved");
+        let mut v = [0.0];
+        m.get_real(FmiState::StepComplete, &[Access::VCritical], &mut v)
+            .expect("read");
+        let mut p = Params::default();
+        p.track.layers = Some(two);
+        assert_eq!(v[0], p.critical_velocity());
+        assert!((v[0] - 284.5).abs() < 0.1, "{}", v[0]);
+        let mut kind = [0];
+        m.get_integer(FmiState::StepComplete, &[Access::FoundationKind], &mut kind)
+            .expect("read");
+        assert_eq!(kind[0], 1);
+        for (name, value, needle) in [
+            ("track.foundation", 5.0, "track.foundation"),
+            ("track.foundation.kb", 1.0, "track.foundation.kb"),
+        ] {
+            let mut m = freight();
+            m.set(&Access::FoundationKind, Value::Integer(1));
+            if name == "track.foundation" {
+                m.set(&Access::FoundationKind, Value::Integer(value as i32));
+            } else {
+                set(&mut m, name, value);
+            }
+            let e = m.exit_initialization(&Quiet).expect_err(name).to_string();
+            assert!(e.contains(needle), "{name}: {e}");
+        }
+    }
+
     /// Instances of one definition with the same parameters share one solved train (the
     /// second initialises without solving); other parameters are solved for themselves; a
     /// reset instance finds its solution again.
@@ -1784,7 +1897,7 @@ mod refusals {
 
     /// InitialUnknowns both ways for the rows declared narrowly: each parameter moved by 1 %
     /// (down where up would leave its range; a zero one set to a small value) moves x never, contact1.x and contact4.x exactly when
-    /// it is one they list, v_critical exactly when it is one of its five.
+    /// it is one they list, v_critical exactly when it is one it declares.
     #[test]
     fn narrow_initial_dependencies_are_exact() {
         // (The freight wagon: as structured as the coach, its forced response five times
@@ -1802,13 +1915,26 @@ mod refusals {
                 .expect("read");
             out
         };
-        let mut reference = freight();
-        let before = read(&mut reference);
+        // The layers' values at a base on two layers (on the Winkler layer they move nothing);
+        // the subgrade's three (mb, sg, kg) only act on three layers, where the freight
+        // wagon's wheelset modes lie behind the continuous spectrum (docs/track.md): checked on
+        // TrackVehicle.fmu, whose v_critical declares the same (tests/initial_unknowns.rs).
+        let on = |kind: f64| {
+            let mut m = freight();
+            m.set(&Access::FoundationKind, Value::Integer(kind as i32));
+            m
+        };
+        let before_winkler = read(&mut freight());
+        let before_layers = read(&mut on(1.0));
         for p in rows
             .iter()
             .filter(|v| v.causality == Causality::Parameter && v.ty == ScalarType::Real)
         {
-            let mut m = freight();
+            let (mut m, before) = match p.access {
+                Access::Layer(k) if k >= 5 => continue,
+                Access::Layer(_) => (on(1.0), &before_layers),
+                _ => (freight(), &before_winkler),
+            };
             let mut x = [0.0];
             m.get_real(FmiState::Instantiated, &[p.access], &mut x)
                 .expect("read");
