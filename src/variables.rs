@@ -684,21 +684,8 @@ const MAIN_ROWS: [Variable; 58] = [
         display_unit: Some("km/h"),
         access: Access::Spectrum(|s: &Spectrum| s.critical_velocity),
         group: None,
-        // The undamped beam's alone.
-        initial: on_names(&[
-            "track.rho",
-            "track.A",
-            "track.I",
-            "track.E",
-            "track.s",
-            // (The layers' masses and springs; the undamped track's, not its dampers.)
-            "track.foundation",
-            "track.foundation.sp",
-            "track.foundation.ms",
-            "track.foundation.sb",
-            "track.foundation.mb",
-            "track.foundation.sg",
-        ]),
+        // The undamped track's, not its dampers.
+        initial: on_names(&crate::model::params::CRITICAL_VELOCITY_PARAMETERS),
         step: NONE,
     },
     // Outputs (z positive down, absolute).

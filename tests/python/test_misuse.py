@@ -196,16 +196,19 @@ RESULT["log"] = s.log
 
 def test_unknown_value_references_are_refused(isolated, md):
     last = max(v.valueReference for v in md.modelVariables if v.type == "Real")
+    # The first Integer value reference past the last one (the Integers grow with the
+    # parameters: the defects' orders, the foundation, the random profile).
+    past = 1 + max(v.valueReference for v in md.modelVariables if v.type == "Integer")
     result = run(isolated, f"""
 real, integer, string = (c_double * 1)(), (c_int * 1)(), (c_char_p * 1)()
 text = (c_char_p * 1)(b"profile.csv")
 cases = [("getReal 999", "fmi2GetReal", 999, real),
          ("getReal last + 1", "fmi2GetReal", {last + 1}, real),
          ("setReal 999", "fmi2SetReal", 999, real),
-         ("getInteger 3", "fmi2GetInteger", 3, integer),
+         ("getInteger past", "fmi2GetInteger", {past}, integer),
          ("getBoolean 3", "fmi2GetBoolean", 3, integer),
          ("getString 1", "fmi2GetString", 1, string),
-         ("setInteger 7", "fmi2SetInteger", 7, integer),
+         ("setInteger past + 1", "fmi2SetInteger", {past + 1}, integer),
          ("setBoolean 3", "fmi2SetBoolean", 3, integer),
          ("setString 1", "fmi2SetString", 1, text),
          ("setString null", "fmi2SetString", 0, string)]
@@ -217,10 +220,10 @@ for label, name, vr, buf in cases:
         "getReal 999": ["unknown", "value reference 999", f"0 to {last}"],
         "getReal last + 1": ["unknown", f"value reference {last + 1}"],
         "setReal 999": ["unknown", "value reference 999"],
-        "getInteger 3": ["unknown", "value reference 3"],
+        "getInteger past": ["unknown", f"value reference {past}"],
         "getBoolean 3": ["fmi2GetBoolean", "unknown value reference 3"],
         "getString 1": ["fmi2GetString", "unknown value reference 1", "0 to 0"],
-        "setInteger 7": ["fmi2SetInteger", "unknown value reference 7"],
+        "setInteger past + 1": ["fmi2SetInteger", f"unknown value reference {past + 1}"],
         "setBoolean 3": ["fmi2SetBoolean", "unknown value reference 3"],
         "setString 1": ["fmi2SetString", "unknown value reference 1"],
         "setString null": ["fmi2SetString", "value[0] is a null pointer"],

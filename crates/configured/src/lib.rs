@@ -321,19 +321,7 @@ fn rows(
         // foundation's damping.
         initial: Dependencies {
             groups: &[],
-            names: &[
-                "track.rho",
-                "track.A",
-                "track.I",
-                "track.E",
-                "track.s",
-                "track.foundation",
-                "track.foundation.sp",
-                "track.foundation.ms",
-                "track.foundation.sb",
-                "track.foundation.mb",
-                "track.foundation.sg",
-            ],
+            names: &trackvehicle_model::params::CRITICAL_VELOCITY_PARAMETERS,
             kind: None,
         },
         step: Dependencies::NONE,

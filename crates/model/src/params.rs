@@ -223,6 +223,24 @@ impl Default for Params {
     }
 }
 
+/// What [`Params::critical_velocity`] depends on, by the FMUs' parameter names: the rail's
+/// density, area, second moment and modulus, the Winkler layer's stiffness, the foundation's
+/// type and the layers' springs and masses (the undamped track's: not the dampers). The
+/// calculated parameter `v_critical` of every vehicle FMU declares these.
+pub const CRITICAL_VELOCITY_PARAMETERS: [&str; 11] = [
+    "track.rho",
+    "track.A",
+    "track.I",
+    "track.E",
+    "track.s",
+    "track.foundation",
+    "track.foundation.sp",
+    "track.foundation.ms",
+    "track.foundation.sb",
+    "track.foundation.mb",
+    "track.foundation.sg",
+];
+
 impl Params {
     /// Reads a parameter file (JSON, layout in the module docs).
     pub fn from_json(text: &str) -> Result<Params, ModelError> {
