@@ -229,26 +229,8 @@ fn solve(setup: &Setup, resources: Option<&Path>) -> Result<Solved, ModelError> 
 /// else the FMU's resources folder's file of that name if there is one, else the path from the
 /// working directory.
 fn geometry_profile(setup: &Setup, resources: Option<&Path>) -> Result<Profile, ModelError> {
-    let features = setup.geometry.profile()?;
-    let name = setup.geometry_file.trim();
-    if name.is_empty() {
-        return Ok(features);
-    }
-    let given = Path::new(name);
-    let path = match resources {
-        Some(dir) if given.is_relative() && dir.join(given).is_file() => dir.join(given),
-        _ => given.to_path_buf(),
-    };
-    let invalid = |reason: String| ModelError::InvalidGeometry {
-        reason: format!("geometry.file = \"{name}\" ({}): {reason}", path.display()),
-    };
-    let text = std::fs::read_to_string(&path).map_err(|e| invalid(e.to_string()))?;
-    let measured = Profile::from_csv(&text).map_err(|e| invalid(e.what))?;
-    Ok(if features.is_flat() {
-        measured
-    } else {
-        Profile::sum(&[features, measured])
-    })
+    let path = crate::model::geometry::resolve_file(&setup.geometry_file, resources);
+    crate::model::geometry::with_measured(setup.geometry.profile()?, &setup.geometry_file, &path)
 }
 
 /// TrackVehicle's part of an FMU state.

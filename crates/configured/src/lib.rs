@@ -88,6 +88,8 @@ pub enum Access {
     FoundationKind,
     /// The layer value `foundation::LAYER_PARAMETERS[k]` (`track.foundation.sp`, ...).
     Layer(usize),
+    /// The String parameter `geometry.file`: a measured profile (single vehicles).
+    GeometryFile,
 }
 
 /// What one configuration defines: its structure, its default values and its table. Interned:
@@ -461,6 +463,22 @@ fn rows(
             step: Dependencies::NONE,
         });
     }
+    // A measured profile, where the built-in geometry is (the String rows: none before).
+    if !inputs.is_empty() {
+        rows.push(Variable {
+            name: "geometry.file",
+            description: "a measured track profile under the wheels: CSV with the header x,r (metres, r positive for a dip, x the track coordinate of contact1.x, linear between samples, zero outside), an absolute path or one relative to the FMU's resources folder (then to the working directory); empty: none (docs/track.md)",
+            causality: Causality::Parameter,
+            variability: Variability::Fixed,
+            ty: ScalarType::String,
+            unit: None,
+            display_unit: None,
+            access: Access::GeometryFile,
+            group: Some(EVERY_PARAMETER),
+            initial: Dependencies::NONE,
+            step: Dependencies::NONE,
+        });
+    }
     // The foundation (appended, so that the rows before keep their value references).
     let mut kind = parameter(
         "track.foundation".to_string(),
@@ -540,6 +558,10 @@ struct Setup {
     defects: Vec<Defect>,
     /// The foundation's type and layer values, kept in step with `params.track.layers`.
     foundation: FoundationChoice,
+    /// `geometry.file` as set, and the path it resolved to when set (the FMU's resources
+    /// folder first: two FMUs of one configuration in two folders hold different files).
+    geometry_file: String,
+    geometry_path: std::path::PathBuf,
 }
 
 /// What a setup solves to: the free response and, for a configuration with inputs, the
@@ -577,6 +599,8 @@ const SOLVED_KEPT: usize = 4;
 pub struct ConfiguredVehicle {
     def: &'static Definition,
     setup: Setup,
+    /// The FMU's resources folder (where a relative geometry.file is looked for first).
+    resources: Option<std::path::PathBuf>,
     solved: Option<Solved>,
     /// The last setup that failed to solve, and why.
     failed: Option<(Setup, FmuError)>,
@@ -624,7 +648,10 @@ impl ConfiguredVehicle {
                 geometry: Features::default(),
                 defects: vec![Defect::default(); def.train.wheels.len()],
                 foundation: FoundationChoice::default(),
+                geometry_file: String::new(),
+                geometry_path: std::path::PathBuf::new(),
             },
+            resources: None,
             solved: None,
             failed: None,
             state: None,
@@ -737,6 +764,8 @@ impl ConfiguredVehicle {
             }
         }
         let profile = s.geometry.profile().map_err(model_error)?;
+        let profile = geometry::with_measured(profile, &s.geometry_file, &s.geometry_path)
+            .map_err(model_error)?;
         let defects = self
             .def
             .train
@@ -1017,12 +1046,17 @@ impl FmuModel for ConfiguredVehicle {
         let path = dir.join(CONFIGURATION_FILE);
         let text = std::fs::read_to_string(&path)
             .map_err(|e| FmuError::Model(format!("{}: {e}", path.display())))?;
-        ConfiguredVehicle::from_text(&text)
-            .map_err(|e| FmuError::Model(format!("{}: {e}", path.display())))
+        let mut m = ConfiguredVehicle::from_text(&text)
+            .map_err(|e| FmuError::Model(format!("{}: {e}", path.display())))?;
+        m.resources = Some(dir.to_path_buf());
+        Ok(m)
     }
 
     fn reset(&self) -> Self {
-        ConfiguredVehicle::fresh(self.def)
+        ConfiguredVehicle {
+            resources: self.resources.clone(),
+            ..ConfiguredVehicle::fresh(self.def)
+        }
     }
 
     fn table(&self) -> &'static Table<Access> {
@@ -1166,7 +1200,9 @@ impl FmuModel for ConfiguredVehicle {
                 Access::Layer(k) => self.setup.foundation.values[k],
                 // (As the Integer defect parameters are: the glue reads by the table's type.)
                 Access::FoundationKind => f64::from(self.setup.foundation.kind),
-                Access::ModesCount | Access::Lost(_) => return Err(wrong_type()),
+                Access::ModesCount | Access::Lost(_) | Access::GeometryFile => {
+                    return Err(wrong_type())
+                }
             };
         }
         Ok(())
@@ -1206,6 +1242,21 @@ impl FmuModel for ConfiguredVehicle {
                     let channel = self.def.contact_force[j];
                     *o = self.current_outputs()?[channel] < 0.0;
                 }
+                _ => return Err(wrong_type()),
+            }
+        }
+        Ok(())
+    }
+
+    fn get_string(
+        &mut self,
+        _state: FmiState,
+        rows: &[Access],
+        out: &mut [String],
+    ) -> Result<(), FmuError> {
+        for (o, a) in out.iter_mut().zip(rows) {
+            match *a {
+                Access::GeometryFile => *o = self.setup.geometry_file.clone(),
                 _ => return Err(wrong_type()),
             }
         }
@@ -1253,6 +1304,15 @@ impl FmuModel for ConfiguredVehicle {
             Value::Real(x) => x,
             // The Integer parameters (the wheels' out-of-roundness orders).
             Value::Integer(n) => f64::from(n),
+            Value::String(name) => {
+                if *row == Access::GeometryFile {
+                    self.setup.geometry_path =
+                        geometry::resolve_file(&name, self.resources.as_deref());
+                    self.setup.geometry_file = name;
+                    self.fresh = false;
+                }
+                return;
+            }
             _ => return,
         };
         match *row {
@@ -1678,6 +1738,14 @@ mod tests {
             }
             let c = TrainConfig::from_json(text).expect("valid");
             for v in rows.iter().filter(|v| v.causality == Causality::Parameter) {
+                if v.ty == ScalarType::String {
+                    // geometry.file: empty, no profile.
+                    let mut s = [String::from("unread")];
+                    m.get_string(FmiState::Instantiated, &[v.access], &mut s)
+                        .expect("read");
+                    assert_eq!(s[0], "", "{name}: {}", v.name);
+                    continue;
+                }
                 let mut x = [f64::NAN];
                 m.get_real(FmiState::Instantiated, &[v.access], &mut x)
                     .expect("read");
@@ -1810,6 +1878,62 @@ mod refusals {
             let e = m.exit_initialization(&Quiet).expect_err(name).to_string();
             assert!(e.contains(needle), "{name}: {e}");
         }
+    }
+
+    /// `geometry.file` in an exported single vehicle: the freight wagon over a measured dipped
+    /// joint (its three samples, found in the FMU's resources folder) runs as over the joint
+    /// built in (`geometry.joint.*`), to 1e-9 of the force swing; a missing file is refused
+    /// naming the parameter and the path.
+    #[test]
+    fn a_measured_profile_in_the_resources_folder_equals_the_built_in_joint() {
+        let dir = std::env::temp_dir().join(format!("tv-configured-{}", std::process::id()));
+        std::fs::create_dir_all(&dir).unwrap();
+        std::fs::write(dir.join("joint.csv"), "x,r\n7.5,0\n8,0.0025\n8.5,0\n").unwrap();
+        let run = |m: &mut ConfiguredVehicle| -> Vec<f64> {
+            m.exit_initialization(&Quiet).expect("solved");
+            let f = access(m, "contact1.F");
+            (0..300)
+                .map(|_| {
+                    m.do_step(1e-3, &Quiet).expect("step");
+                    let mut x = [0.0];
+                    m.get_real(FmiState::StepComplete, &[f], &mut x)
+                        .expect("read");
+                    x[0]
+                })
+                .collect()
+        };
+        let mut measured = freight();
+        measured.resources = Some(dir.clone());
+        let file = access(&measured, "geometry.file");
+        measured.set(&file, Value::String("joint.csv".into()));
+        let mut built_in = freight();
+        set(&mut built_in, "geometry.joint.x", 8.0);
+        set(&mut built_in, "geometry.joint.angle", 0.01);
+        set(&mut built_in, "geometry.joint.half_length", 0.5);
+        let (a, b) = (run(&mut measured), run(&mut built_in));
+        let flat = run(&mut freight());
+        let swing = b
+            .iter()
+            .zip(&flat)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        let worst = a
+            .iter()
+            .zip(&b)
+            .map(|(x, y)| (x - y).abs())
+            .fold(0.0, f64::max);
+        assert!(swing > 1e4 && worst < 1e-9 * swing, "{worst} of {swing}");
+        let mut missing = freight();
+        missing.resources = Some(dir.clone());
+        missing.set(&file, Value::String("nothing.csv".into()));
+        let e = missing
+            .exit_initialization(&Quiet)
+            .expect_err("missing")
+            .to_string();
+        assert!(
+            e.contains("geometry.file") && e.contains("nothing.csv"),
+            "{e}"
+        );
     }
 
     /// Instances of one definition with the same parameters share one solved train (the

@@ -628,6 +628,40 @@ impl Features {
     }
 }
 
+/// Where the FMUs look for `geometry.file`: an absolute path as it is; a relative one in the
+/// FMU's resources folder if the file is there, else from the working directory.
+pub fn resolve_file(name: &str, resources: Option<&std::path::Path>) -> std::path::PathBuf {
+    let given = std::path::Path::new(name.trim());
+    match resources {
+        Some(dir) if given.is_relative() && dir.join(given).is_file() => dir.join(given),
+        _ => given.to_path_buf(),
+    }
+}
+
+/// `features` plus the measured profile of `geometry.file` = `name` read from `path` (see
+/// [`resolve_file`]); `features` alone for an empty name. The error names the parameter, the
+/// path and the reason.
+pub fn with_measured(
+    features: Profile,
+    name: &str,
+    path: &std::path::Path,
+) -> Result<Profile, ModelError> {
+    let name = name.trim();
+    if name.is_empty() {
+        return Ok(features);
+    }
+    let invalid = |reason: String| ModelError::InvalidGeometry {
+        reason: format!("geometry.file = \"{name}\" ({}): {reason}", path.display()),
+    };
+    let text = std::fs::read_to_string(path).map_err(|e| invalid(e.to_string()))?;
+    let measured = Profile::from_csv(&text).map_err(|e| invalid(e.what))?;
+    Ok(if features.is_flat() {
+        measured
+    } else {
+        Profile::sum(&[features, measured])
+    })
+}
+
 /// One parameter of [`Features`] as the FMUs describe it (TrackVehicle.fmu and the exported
 /// vehicles share this table).
 #[derive(Debug, Clone, Copy)]
