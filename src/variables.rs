@@ -1016,12 +1016,7 @@ pub const INTEGER_PARAMETERS: [Variable; 5] = [
         access: Access::Setup {
             get: |s: &Setup| f64::from(s.foundation.kind),
             set: |s: &mut Setup, x: f64| {
-                // (Out of range, kept as given and refused by Setup::validate.)
-                s.foundation.kind = if x.is_finite() && x.abs() < 1e9 {
-                    x as i32
-                } else {
-                    i32::MAX
-                };
+                s.foundation.set_kind(x);
                 s.params.track.layers = s.foundation.layers();
             },
             range: Some((0.0, 2.0)),
@@ -1037,7 +1032,7 @@ pub const INTEGER_PARAMETERS: [Variable; 5] = [
 /// The String variables.
 pub const STRINGS: [Variable; 1] = [Variable {
     name: "geometry.file",
-    description: "a measured track profile under the wheels: CSV with the header x,r (metres, r positive for a dip, x the track coordinate of contact1.x, linear between samples, zero outside), an absolute path or one relative to the FMU's resources folder (then to the working directory); empty: none (docs/track.md)",
+    description: crate::model::geometry::GEOMETRY_FILE_DESCRIPTION,
     causality: Causality::Parameter,
     variability: Variability::Fixed,
     ty: ScalarType::String,

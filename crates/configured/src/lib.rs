@@ -467,7 +467,7 @@ fn rows(
     if !inputs.is_empty() {
         rows.push(Variable {
             name: "geometry.file",
-            description: "a measured track profile under the wheels: CSV with the header x,r (metres, r positive for a dip, x the track coordinate of contact1.x, linear between samples, zero outside), an absolute path or one relative to the FMU's resources folder (then to the working directory); empty: none (docs/track.md)",
+            description: geometry::GEOMETRY_FILE_DESCRIPTION,
             causality: Causality::Parameter,
             variability: Variability::Fixed,
             ty: ScalarType::String,
@@ -1326,14 +1326,7 @@ impl FmuModel for ConfiguredVehicle {
             Access::FoundationKind | Access::Layer(_) => {
                 let f = &mut self.setup.foundation;
                 match *row {
-                    // (Out of range, kept as given and refused at the setup's validation.)
-                    Access::FoundationKind => {
-                        f.kind = if x.is_finite() && x.abs() < 1e9 {
-                            x as i32
-                        } else {
-                            i32::MAX
-                        }
-                    }
+                    Access::FoundationKind => f.set_kind(x),
                     Access::Layer(k) => f.values[k] = x,
                     _ => {}
                 }

@@ -236,6 +236,16 @@ impl FoundationChoice {
         }
     }
 
+    /// Sets the type from an FMU's value (out of range kept as given, up to i32::MAX, and
+    /// refused by [`FoundationChoice::validate`]).
+    pub fn set_kind(&mut self, x: f64) {
+        self.kind = if x.is_finite() && x.abs() < 1e9 {
+            x as i32
+        } else {
+            i32::MAX
+        };
+    }
+
     /// The type is 0, 1 or 2 (the values are checked with the parameters, by name, where the
     /// type uses them).
     pub fn validate(&self) -> Result<(), ModelError> {

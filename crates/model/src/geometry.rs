@@ -628,6 +628,9 @@ impl Features {
     }
 }
 
+/// The description of the FMUs' String parameter `geometry.file`.
+pub const GEOMETRY_FILE_DESCRIPTION: &str = "a measured track profile under the wheels: CSV with the header x,r (metres, r positive for a dip, x the track coordinate of contact1.x, linear between samples, zero outside), an absolute path or one relative to the FMU's resources folder (then to the working directory); empty: none (docs/track.md)";
+
 /// Where the FMUs look for `geometry.file`: an absolute path as it is; a relative one in the
 /// FMU's resources folder if the file is there, else from the working directory.
 pub fn resolve_file(name: &str, resources: Option<&std::path::Path>) -> std::path::PathBuf {
