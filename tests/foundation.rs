@@ -309,3 +309,74 @@ fn the_continuous_spectrum_extent_matches_a_dense_scan() {
         }
     }
 }
+
+/// The bound that lets the continuation from the rigid track skip the stiffened tracks' cuts
+/// ([`Layers::re_max_bound`]): on random layered tracks (every layer's stiffness, damping and
+/// mass 0.3 to 3 times a typical track's, log-uniform) stiffened by 1 / epsilon (rail bending,
+/// pads, ballast, subgrade; epsilon log-uniform from 1e-6 to 1), no free wave at any of 601
+/// wave numbers from 0 to 1e3 1/m, nor a limit as kappa -> infinity, lies right of it.
+mod bound {
+    use super::*;
+    use proptest::prelude::*;
+
+    fn track() -> impl Strategy<Value = (Layers, f64)> {
+        (
+            any::<bool>(),
+            prop::array::uniform8(0.3f64.ln()..3f64.ln()),
+            (1e-6f64).ln()..0.0,
+        )
+            .prop_map(|(three, f, ln_eps)| {
+                let t = if three {
+                    Layers::typical_three_layer()
+                } else {
+                    Layers::typical_two_layer()
+                };
+                let mut l = t;
+                l.sp = t.sp * f[0].exp();
+                l.kp = t.kp * f[1].exp();
+                l.ms = t.ms * f[2].exp();
+                l.sb = t.sb * f[3].exp();
+                l.kb = t.kb * f[4].exp();
+                if let (Some(g), Some(tg)) = (l.subgrade.as_mut(), t.subgrade) {
+                    g.mb = tg.mb * f[5].exp();
+                    g.sg = tg.sg * f[6].exp();
+                    g.kg = tg.kg * f[7].exp();
+                }
+                (l, ln_eps.exp())
+            })
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig { cases: 200, .. ProptestConfig::default() })]
+
+        #[test]
+        fn no_free_wave_of_a_stiffened_track_lies_right_of_the_bound((layers, eps) in track()) {
+            let p = Params::default();
+            let bound = layers.re_max_bound(p.ei(), p.rho_a()).expect("a finite bound");
+            let mut stiff = layers;
+            stiff.sp /= eps;
+            stiff.sb /= eps;
+            if let Some(g) = stiff.subgrade.as_mut() {
+                g.sg /= eps;
+            }
+            let b = LayeredBeam::new(p.ei() / eps, p.rho_a(), 0.0, stiff);
+            let mut rightmost = f64::MIN;
+            for i in 0..=600 {
+                let kappa = if i == 0 { 0.0 } else { 1e-3 * 1e6f64.powf((i - 1) as f64 / 599.0) };
+                for w in b.free_waves(kappa) {
+                    rightmost = rightmost.max(w.re);
+                }
+            }
+            let q = stiff.stiffness_polynomials().1;
+            let q: Vec<C64> = q.0.iter().map(|c| C64::new(*c, 0.0)).collect();
+            for w in polynomial_roots(&q).unwrap() {
+                rightmost = rightmost.max(w.re);
+            }
+            rightmost = rightmost.max(-stiff.kp / (2.0 * p.rho_a()));
+            prop_assert!(
+                rightmost <= bound + 1e-9 * bound.abs(),
+                "{layers:?} at epsilon {eps:e}: a free wave at Re p = {rightmost}, the bound {bound}"
+            );
+        }
+    }
+}

@@ -141,6 +141,14 @@ impl MovingBeam {
         (4.0 * self.ei * self.s / (self.rho_a * self.rho_a)).powf(0.25)
     }
 
+    /// An upper bound on the cut's `re_max` of this track and of every track
+    /// [`Self::stiffened`] from it with epsilon <= 1, where one is cheaper than the cut
+    /// ([`Layers::re_max_bound`]); `None` for the Winkler beam, whose cut is in closed form.
+    pub fn stiffened_re_max_bound(&self) -> Option<f64> {
+        self.layers
+            .and_then(|l| l.re_max_bound(self.ei, self.rho_a))
+    }
+
     /// The cut of B in the w-plane.
     pub fn cut(&self) -> Cut {
         if let Some(b) = self.layered() {

@@ -37,8 +37,9 @@
 //! of Q, Re p_Q < 0): sleepers struck by the passing load ring on behind it (eta < 0). As v -> 0
 //! they leave to +infinity and the split becomes the Winkler beam's two and two.
 //!
-//! **Accuracy.** The roots come from the eigenvalues of the companion matrix, each polished by
-//! Newton's method on N. Residues are taken root by root, except for roots of one side closer
+//! **Accuracy.** The roots come from the Aberth-Ehrlich iteration ([`crate::roots`]; the
+//! eigenvalues of the companion matrix where it does not settle), each polished by Newton's
+//! method on N. Residues are taken root by root, except for roots of one side closer
 //! than 5 % of their size, whose two terms (which nearly cancel) are taken together as the
 //! divided difference of e^{lambda eta} Q / prod(other factors), cancellation-free as in
 //! [`crate::beam`]: B stays continuous where two roots coincide.
@@ -49,6 +50,7 @@ use serde::{Deserialize, Serialize};
 
 use crate::beam::{divided_differences, Cut, Green};
 use crate::error::ModelError;
+pub use crate::roots::{polish_roots, polynomial_roots};
 
 /// The foundation under the rail, as the configuration's `"foundation"` object (SI, per metre
 /// of track, both rails together).
@@ -214,6 +216,21 @@ impl Default for FoundationChoice {
 }
 
 impl FoundationChoice {
+    /// The choice that selects `layers` (the Winkler layer for None), the values a type does
+    /// not use those of the default.
+    pub fn of(layers: Option<Layers>) -> FoundationChoice {
+        let mut c = FoundationChoice::default();
+        if let Some(l) = layers {
+            c.kind = 1;
+            c.values[..5].copy_from_slice(&[l.sp, l.kp, l.ms, l.sb, l.kb]);
+            if let Some(g) = l.subgrade {
+                c.kind = 2;
+                c.values[5..].copy_from_slice(&[g.mb, g.sg, g.kg]);
+            }
+        }
+        c
+    }
+
     /// The layers the type selects (None for the Winkler layer and for a type out of range,
     /// which [`FoundationChoice::validate`] refuses).
     pub fn layers(&self) -> Option<Layers> {
@@ -483,6 +500,65 @@ impl Layers {
         }
     }
 
+    /// The damping matrix of the chain rail - sleepers (- ballast), as [`Self::chain`]'s
+    /// stiffness.
+    fn chain_damping(&self) -> DMatrix<f64> {
+        match self.subgrade {
+            None => {
+                DMatrix::from_row_slice(2, 2, &[self.kp, -self.kp, -self.kp, self.kp + self.kb])
+            }
+            Some(g) => DMatrix::from_row_slice(
+                3,
+                3,
+                &[
+                    self.kp,
+                    -self.kp,
+                    0.0,
+                    -self.kp,
+                    self.kp + self.kb,
+                    -self.kb,
+                    0.0,
+                    -self.kb,
+                    self.kb + g.kg,
+                ],
+            ),
+        }
+    }
+
+    /// An upper bound on the real part of every free-wave frequency p of the layered track, at
+    /// every wave number, and of the same track with its stiffnesses (rail bending, pads,
+    /// ballast, subgrade) multiplied by any factor >= 1 [1/s]; `None` where the bound is not
+    /// finite.
+    ///
+    /// A free wave solves (p^2 M + p C + K(kappa)) x = 0 for the chain's mass, damping and
+    /// stiffness matrices (symmetric, M and K positive definite, C positive semidefinite), so
+    /// p is a root of m p^2 + c p + k = 0 with m = x* M x, c = x* C x, k = x* K x: either
+    /// complex, with Re p = -c / (2 m) <= -mu_min(C, M) / 2, or real, below the larger root
+    /// (-c + sqrt(c^2 - 4 m k)) / (2 m) <= -k / c <= -1 / nu_max(C, K(0)), the mu and nu the
+    /// eigenvalues of the pencils (K(kappa) >= K(0), and a stiffened K larger still). No
+    /// stiffness enters the first bound, which on the typical tracks is within 0.01 % (three
+    /// layers) and 6 % (two) of the cut's rightmost point.
+    pub fn re_max_bound(&self, ei: f64, rho_a: f64) -> Option<f64> {
+        let (m, k) = self.chain(ei, rho_a, 0.0);
+        let c = self.chain_damping();
+        let n = m.len();
+        // mu_min(C, M) from M^-1/2 C M^-1/2 (M diagonal).
+        let scaled = DMatrix::from_fn(n, n, |i, j| c[(i, j)] / (m[i] * m[j]).sqrt());
+        let mu_min = scaled.symmetric_eigenvalues().min();
+        // nu_max(C, K) from L^-1 C L^-T with K = L L^T.
+        let l = k.cholesky()?.l();
+        let li = l.try_inverse()?;
+        let nu_max = (&li * c * li.transpose()).symmetric_eigenvalues().max();
+        let complex = -0.5 * mu_min;
+        let real = if nu_max > 0.0 {
+            -1.0 / nu_max
+        } else {
+            f64::NEG_INFINITY
+        };
+        let bound = complex.max(real);
+        bound.is_finite().then_some(bound)
+    }
+
     /// The free-wave frequencies Omega_j(kappa) of the undamped layered track, ascending
     /// [rad/s]: one branch per layer plus the rail's. (The chain's coupling keeps them apart:
     /// sorted, they are the branches.)
@@ -511,15 +587,26 @@ impl Layers {
     /// v > 0; see [`Layers::validate`].)
     pub fn critical_velocity(&self, ei: f64, rho_a: f64) -> Option<f64> {
         let branches = self.chain(ei, rho_a, 1.0).0.len();
-        let (lo, hi, n) = ((1e-3f64).ln(), (1e3f64).ln(), 1200);
+        // (Phase velocities are smooth in log kappa, their minima a decade wide: 400 samples,
+        // 1.7 % apart, bracket each; 1200 found the same minima to rounding.)
+        let (lo, hi, n) = ((1e-3f64).ln(), (1e3f64).ln(), 400);
         let step = (hi - lo) / n as f64;
+        // Every branch's phase velocity from one eigenvalue problem per sample.
+        let sampled: Vec<Vec<f64>> = (0..=n)
+            .map(|i| {
+                let kappa = (lo + step * i as f64).exp();
+                let mut b = self.free_wave_branches(ei, rho_a, kappa);
+                b.iter_mut().for_each(|o| *o /= kappa);
+                b
+            })
+            .collect();
         let mut best: Option<f64> = None;
         for j in 0..branches {
             let phase = |ln_kappa: f64| {
                 let kappa = ln_kappa.exp();
                 self.free_wave_branches(ei, rho_a, kappa)[j] / kappa
             };
-            let samples: Vec<f64> = (0..=n).map(|i| phase(lo + step * i as f64)).collect();
+            let samples: Vec<f64> = sampled.iter().map(|b| b[j]).collect();
             for i in 1..n {
                 if !(samples[i] <= samples[i - 1] && samples[i] <= samples[i + 1]) {
                     continue;
@@ -594,18 +681,14 @@ impl Poly {
 
     /// The coefficients in lambda of this polynomial at p = w - v lambda.
     fn moving(&self, w: C64, v: f64) -> Vec<C64> {
-        // Horner in p with p = w - v lambda: acc <- acc * (w - v lambda) + c.
+        // Horner in p with p = w - v lambda: acc <- acc * (w - v lambda) + c, in place (the
+        // coefficient of lambda^i takes w times its own and -v times that of lambda^(i-1)).
         let mut acc: Vec<C64> = vec![C64::new(0.0, 0.0); self.0.len()];
         for c in self.0.iter().rev() {
-            let mut next = vec![C64::new(0.0, 0.0); acc.len()];
-            for (i, a) in acc.iter().enumerate() {
-                next[i] += a * w;
-                if i + 1 < next.len() {
-                    next[i + 1] -= a * v;
-                }
+            for i in (1..acc.len()).rev() {
+                acc[i] = acc[i] * w - acc[i - 1] * v;
             }
-            next[0] += c;
-            acc = next;
+            acc[0] = acc[0] * w + c;
         }
         acc
     }
@@ -625,6 +708,18 @@ pub struct LayeredBeam {
     f: Poly,
     /// Q in p.
     q: Poly,
+}
+
+/// Cuts remembered per thread by [`LayeredBeam::cut`].
+const CUT_CACHE_SIZE: usize = 4;
+
+thread_local! {
+    /// The last cuts computed on this thread with their beams' parameters. The cut is a pure
+    /// function of them, so the cache changes no result, only the cost: a spectrum search, its
+    /// count, a train's completion and the forced response's fit each ask for the same cut
+    /// (0.3 ms on the three-layer track, docs/performance.md).
+    static CUT_CACHE: std::cell::RefCell<Vec<([u64; 11], Cut)>> =
+        const { std::cell::RefCell::new(Vec::new()) };
 }
 
 /// Most roots right of the imaginary axis: the beam's two and the three-layer foundation's six.
@@ -695,8 +790,8 @@ impl LayeredBeam {
         }
         let (n, q) = self.coefficients(w);
         let roots = polynomial_roots(&n).ok_or_else(on_cut)?;
-        let scale = roots.iter().map(|r| r.norm()).fold(0.0, f64::max);
-        if roots.iter().any(|r| r.re.abs() <= 1e-9 * scale) {
+        let scale2 = roots.iter().map(|r| r.norm_sqr()).fold(0.0, f64::max);
+        if roots.iter().any(|r| r.re * r.re <= 1e-18 * scale2) {
             return Err(on_cut());
         }
         let (left, right): (Vec<C64>, Vec<C64>) = roots.iter().partition(|r| r.re < 0.0);
@@ -760,16 +855,59 @@ impl LayeredBeam {
     /// with the branches' limits as kappa -> infinity; a branch crossing the real axis inside
     /// the channel closes the gap.
     pub fn cut(&self) -> Cut {
+        let key = self.key();
+        if let Some(cut) = CUT_CACHE.with_borrow(|c| c.iter().find(|e| e.0 == key).map(|e| e.1)) {
+            return cut;
+        }
+        let cut = self.compute_cut();
+        CUT_CACHE.with_borrow_mut(|c| {
+            c.insert(0, (key, cut));
+            c.truncate(CUT_CACHE_SIZE);
+        });
+        cut
+    }
+
+    /// The parameters that determine [`Self::cut`], bit for bit.
+    fn key(&self) -> [u64; 11] {
+        let l = &self.layers;
+        let g = l.subgrade.map_or([f64::NAN; 3], |g| [g.mb, g.sg, g.kg]);
+        [
+            self.ei, self.rho_a, self.v, l.sp, l.kp, l.ms, l.sb, l.kb, g[0], g[1], g[2],
+        ]
+        .map(f64::to_bits)
+    }
+
+    /// [`Self::cut`] computed.
+    fn compute_cut(&self) -> Cut {
         const SAMPLES: usize = 300;
         let kappas: Vec<f64> = std::iter::once(0.0)
             .chain((0..=SAMPLES).map(|i| 1e-3 * 1e6f64.powf(i as f64 / SAMPLES as f64)))
             .collect();
-        // Each sample continued from the previous one (the eigenvalues where that fails).
+        // Each sample continued from the previous ones: Newton's method from the line through
+        // the last two in log kappa (their roots in the same order, the spacing uniform from
+        // the third sample), else from the last, else the roots afresh.
         let mut waves: Vec<Vec<C64>> = Vec::with_capacity(kappas.len());
-        for k in &kappas {
-            let next = match waves.last() {
-                Some(prev) => self.free_waves_near(*k, prev),
-                None => self.free_waves(*k),
+        let mut ordered = false;
+        for (i, k) in kappas.iter().enumerate() {
+            let next = if i == 0 {
+                self.free_waves(*k)
+            } else {
+                let c = self.free_wave_polynomial(*k);
+                let prev = &waves[i - 1];
+                let line = (i >= 3 && ordered).then(|| {
+                    let before = &waves[i - 2];
+                    prev.iter()
+                        .zip(before)
+                        .map(|(a, b)| 2.0 * a - b)
+                        .collect::<Vec<_>>()
+                });
+                let continued = line
+                    .and_then(|g| polish_roots(&c, &g))
+                    .or_else(|| polish_roots(&c, prev));
+                ordered = continued.is_some();
+                continued
+                    .or_else(|| polynomial_roots(&c))
+                    .unwrap_or_default()
             };
             waves.push(next);
         }
@@ -823,7 +961,7 @@ impl LayeredBeam {
                     for p in waves[i].iter().filter(|p| p.re >= limit) {
                         let q = waves[i + 1]
                             .iter()
-                            .min_by(|a, b| (**a - p).norm().total_cmp(&(**b - p).norm()));
+                            .min_by(|a, b| (**a - p).norm_sqr().total_cmp(&(**b - p).norm_sqr()));
                         if let Some(q) = q {
                             let (a, b) = (self.v * kappa + p.im, self.v * next + q.im);
                             if a * b < 0.0 && q.re >= limit {
@@ -892,7 +1030,7 @@ impl LayeredFactored {
         };
         let zero = C64::new(0.0, 0.0);
         let mut out = [zero; 4];
-        let mut used = vec![false; group.len()];
+        let mut used = [false; MAX_RIGHT + 2];
         for i in 0..group.len() {
             if used[i] {
                 continue;
@@ -901,7 +1039,8 @@ impl LayeredFactored {
             let x = group[i];
             // A partner closer than 5 % of their size is taken with x as one divided difference.
             let partner = (i + 1..group.len()).find(|&j| {
-                !used[j] && (group[j] - x).norm() < 0.05 * group[j].norm().max(x.norm())
+                !used[j]
+                    && (group[j] - x).norm_sqr() < 0.0025 * group[j].norm_sqr().max(x.norm_sqr())
             });
             // 1 / (lead prod (lambda - r)) over the roots outside the cluster, at x and y, and
             // its divided difference, by the Leibniz rule factor by factor.
@@ -954,108 +1093,6 @@ impl LayeredFactored {
     }
 }
 
-/// The roots of the polynomial with ascending coefficients `c` by Newton's method from the
-/// approximations `guess` (as many as its degree), or `None` unless every one converges (a
-/// step below 1e-12 of the root) to a distinct root (apart by more than 1e-6 of their size):
-/// n distinct roots of a polynomial of degree n are all of them.
-pub fn polish_roots(c: &[C64], guess: &[C64]) -> Option<Vec<C64>> {
-    let n = c.len() - 1;
-    if guess.len() != n || n == 0 {
-        return None;
-    }
-    let mut out = Vec::with_capacity(n);
-    for g in guess {
-        let mut l = *g;
-        let mut converged = false;
-        for _ in 0..8 {
-            let (mut p, mut dp) = (C64::new(0.0, 0.0), C64::new(0.0, 0.0));
-            for a in c.iter().rev() {
-                dp = dp * l + p;
-                p = p * l + a;
-            }
-            let step = p / dp;
-            if !(step.re.is_finite() && step.im.is_finite()) {
-                return None;
-            }
-            l -= step;
-            if step.norm() <= 1e-12 * l.norm() {
-                converged = true;
-                break;
-            }
-        }
-        if !converged {
-            return None;
-        }
-        out.push(l);
-    }
-    for i in 0..n {
-        for j in 0..i {
-            if (out[i] - out[j]).norm() <= 1e-6 * out[i].norm().max(out[j].norm()) {
-                return None;
-            }
-        }
-    }
-    Some(out)
-}
-
-/// The roots of the polynomial with ascending complex coefficients `c` (leading one nonzero):
-/// eigenvalues of the companion matrix (faer) of the polynomial in a
-/// scaled variable, each polished by Newton's method. `None` if the eigenvalue iteration fails.
-pub fn polynomial_roots(c: &[C64]) -> Option<Vec<C64>> {
-    let n = c.len() - 1;
-    let lead = c[n];
-    if n == 0 || lead.norm() == 0.0 {
-        return None;
-    }
-    // lambda = sigma mu with sigma the geometric mean of the root moduli, |c0 / cn|^(1/n).
-    let sigma = match (c[0] / lead).norm().powf(1.0 / n as f64) {
-        s if s.is_finite() && s > 0.0 => s,
-        _ => 1.0,
-    };
-    // (faer's QR iteration, with exceptional shifts: nalgebra's Schur form cycles for ever on
-    // the companion matrix of lambda^4 + c.)
-    let coefficient = |i: usize| -c[i] / lead * sigma.powi(i as i32 - n as i32);
-    let m = faer::Mat::<C64>::from_fn(n, n, |i, j| {
-        if j == n - 1 {
-            coefficient(i)
-        } else if i == j + 1 {
-            C64::new(1.0, 0.0)
-        } else {
-            C64::new(0.0, 0.0)
-        }
-    });
-    let eig = m.eigenvalues().ok()?;
-    let eval = |l: C64| {
-        let mut p = C64::new(0.0, 0.0);
-        let mut dp = C64::new(0.0, 0.0);
-        for a in c.iter().rev() {
-            dp = dp * l + p;
-            p = p * l + a;
-        }
-        (p, dp)
-    };
-    let roots = eig
-        .iter()
-        .map(|mu| {
-            let mut l = mu * sigma;
-            for _ in 0..3 {
-                let (p, dp) = eval(l);
-                let step = p / dp;
-                if !(step.re.is_finite() && step.im.is_finite()) {
-                    break;
-                }
-                let next = l - step;
-                if eval(next).0.norm() >= p.norm() {
-                    break;
-                }
-                l = next;
-            }
-            l
-        })
-        .collect();
-    Some(roots)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -1079,40 +1116,6 @@ mod tests {
         let text = serde_json::to_string(&three.foundation()).unwrap();
         let back: Foundation = serde_json::from_str(&text).unwrap();
         assert_eq!(back.layers(), Some(three));
-    }
-
-    /// Roots of polynomials built from known roots spread over eight decades, with a double
-    /// one: each found to its conditioning.
-    #[test]
-    fn polynomial_roots_recover_known_roots() {
-        let known = [
-            C64::new(-1.0, 1.0),
-            C64::new(-1.0, -1.0),
-            C64::new(2.0, 0.5),
-            C64::new(150.0, -1200.0),
-            C64::new(150.0, 1200.0),
-            C64::new(3e4, 7e4),
-            C64::new(-1e-4, 0.0),
-            C64::new(5.0, 5.0),
-        ];
-        let mut c = vec![C64::new(1.0, 0.0)];
-        for r in known {
-            // c <- c * (lambda - r), ascending.
-            let mut next = vec![C64::new(0.0, 0.0); c.len() + 1];
-            for (i, a) in c.iter().enumerate() {
-                next[i + 1] += a;
-                next[i] -= a * r;
-            }
-            c = next.iter().map(|x| x * 3.5).collect();
-        }
-        let found = polynomial_roots(&c).unwrap();
-        for r in known {
-            let nearest = found
-                .iter()
-                .map(|f| (f - r).norm())
-                .fold(f64::MAX, f64::min);
-            assert!(nearest < 1e-9 * r.norm().max(1.0), "{r}: {nearest:e}");
-        }
     }
 
     #[test]

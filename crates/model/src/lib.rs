@@ -19,6 +19,7 @@ pub mod foundation;
 pub mod geometry;
 pub mod params;
 pub mod response;
+pub mod roots;
 pub mod spectrum;
 pub mod statics;
 pub mod system;

@@ -221,6 +221,14 @@ fn lagrange_weights(xs: &[f64], x_new: f64) -> Vec<f64> {
         .collect()
 }
 
+/// Whether every step from `from[j]` to `to[j]` stays right of `bound` (an upper bound on the
+/// cut's `re_max`, [`crate::beam::MovingBeam::stiffened_re_max_bound`]) by the margin: then
+/// none can leave the sheet ([`step_leaves_sheet`] is false whatever the cut's gap), and the
+/// cut need not be computed.
+fn clear_of_cut(bound: Option<f64>, from: &[C64], to: &[C64]) -> bool {
+    bound.is_some_and(|b| from.iter().chain(to).all(|w| w.re >= b + CUT_MARGIN))
+}
+
 /// Whether the straight step from `from` to `to` crosses the cut or ends within the margin of it.
 pub(crate) fn step_leaves_sheet(cut: &Cut, from: C64, to: C64) -> bool {
     let x = cut.re_max;
@@ -245,6 +253,7 @@ pub(crate) fn follow_from_rigid_track<S: Characteristic>(
     let start = sys.rigid_track_eigenvalues();
     let lost = |detail: String| ModelError::TooFewVehicleModes { found: 0, detail };
     let mut roots = start.clone();
+    let bound = sys.beam().stiffened_re_max_bound();
     let mut s = LOG_EPS_START;
     let mut ds = 1.0f64;
     // The previous accepted points (epsilon, zeros), newest first, at most two (the rigid track
@@ -272,10 +281,12 @@ pub(crate) fn follow_from_rigid_track<S: Characteristic>(
         let sweeps = correct(&stiff, &mut trial, &pair, STEP_TOL, max_sweeps).unwrap_or(None);
         let converged = sweeps.is_some();
         let iterations = sweeps.unwrap_or(max_sweeps);
-        let cut = stiff.beam().cut();
         let mut leaves = None;
         let mut accepted = converged;
         if converged && !at_start {
+            // The stiffened track's cut only where a step might reach it (on a layered track
+            // it costs as much as the step's Newton sweeps).
+            let cut = (!clear_of_cut(bound, &roots, &trial)).then(|| stiff.beam().cut());
             for j in 0..trial.len() {
                 let (new, pred, from) = match pair[j] {
                     Some(l) => (
@@ -290,7 +301,10 @@ pub(crate) fn follow_from_rigid_track<S: Characteristic>(
                 if jumped && !history.is_empty() {
                     accepted = false;
                 }
-                if step_leaves_sheet(&cut, roots[j], trial[j]) {
+                if cut
+                    .as_ref()
+                    .is_some_and(|c| step_leaves_sheet(c, roots[j], trial[j]))
+                {
                     leaves = Some(j);
                     accepted = false;
                 }
@@ -553,7 +567,8 @@ pub(crate) fn follow_clusters_from_rigid_track<S: Characteristic>(
             predict(&points, &lagrange_weights(&xs, e_new), &vec![None; n])
         };
         let stiff = sys.stiffened(e_new);
-        let cut = stiff.beam().cut();
+        let cut = std::cell::OnceCell::new();
+        let bound = sys.beam().stiffened_re_max_bound();
         let mut trial = predicted.clone();
         let mut accepted = true;
         let mut leaves = None;
@@ -584,8 +599,15 @@ pub(crate) fn follow_clusters_from_rigid_track<S: Characteristic>(
                     accepted = false;
                 }
             }
+            let from: Vec<C64> = c.iter().map(|&i| roots[i]).collect();
+            let to: Vec<C64> = c.iter().map(|&i| trial[i]).collect();
+            let cut =
+                (!clear_of_cut(bound, &from, &to)).then(|| *cut.get_or_init(|| stiff.beam().cut()));
             for &i in c {
-                if step_leaves_sheet(&cut, roots[i], trial[i]) {
+                if cut
+                    .as_ref()
+                    .is_some_and(|cut| step_leaves_sheet(cut, roots[i], trial[i]))
+                {
                     leaves = Some(i);
                     accepted = false;
                 }
