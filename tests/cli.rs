@@ -747,3 +747,42 @@ fn simulate_rolls_wheel_defects_given_as_the_fmus_parameters() {
     let message = String::from_utf8_lossy(&run.stderr);
     assert!(run.status.success(), "{message}");
 }
+
+/// A configuration that names its own track runs on it: `modes` and `statics` of the wagon
+/// with a three-layer track inside its configuration equal those of the shipped wagon with the
+/// same track in a parameter file (and differ from the default track's); a parameter file's
+/// own "track" wins over the configuration's.
+#[test]
+fn a_configuration_runs_on_its_own_track() {
+    let track = serde_json::json!({"rho": 7850.0, "foundation": {"type": "three_layer",
+        "sp": 2.17e8, "kp": 2.5e5, "ms": 418.0, "sb": 4.59e8, "kb": 1.96e5,
+        "mb": 1771.0, "sg": 2.58e8, "kg": 1.04e5}});
+    let mut wagon: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(shipped("wagon")).unwrap()).unwrap();
+    wagon["track"] = track.clone();
+    let own = temp("wagon_on_three_layers.json", &wagon.to_string());
+    let own = own.to_str().unwrap();
+    let file = temp(
+        "three_layers.json",
+        &serde_json::json!({ "track": track }).to_string(),
+    );
+    let file = file.to_str().unwrap();
+    let default = temp("default_track.json", r#"{"track": {}}"#);
+    let default = default.to_str().unwrap();
+    for command in ["modes", "statics"] {
+        let a = json(&[command, "--json", "--config", own]);
+        let b = json(&[
+            command,
+            "--json",
+            "--config",
+            &shipped("wagon"),
+            "--params",
+            file,
+        ]);
+        let c = json(&[command, "--json", "--config", &shipped("wagon")]);
+        let d = json(&[command, "--json", "--config", own, "--params", default]);
+        assert_eq!(a, b, "{command}");
+        assert_ne!(a, c, "{command}");
+        assert_eq!(c, d, "{command}: the file's track wins");
+    }
+}

@@ -643,11 +643,11 @@ impl ConfiguredVehicle {
             def,
             setup: Setup {
                 config: def.config.clone(),
-                params: Params::default(),
+                params: def.config.on_track(&Params::default()),
                 offsets: vec![0.0; 2 * def.train.dofs.len()],
                 geometry: Features::default(),
                 defects: vec![Defect::default(); def.train.wheels.len()],
-                foundation: FoundationChoice::default(),
+                foundation: FoundationChoice::of(def.config.track.and_then(|t| t.layers)),
                 geometry_file: String::new(),
                 geometry_path: std::path::PathBuf::new(),
             },
@@ -1637,6 +1637,21 @@ mod tests {
         ("train4", include_str!("../../../configs/train4.json")),
     ];
 
+    /// The paper's wagon on a track of the configuration's own: `foundation` the JSON of its
+    /// foundation object, the rail lighter than the default.
+    fn wagon_on(foundation: &str) -> String {
+        let mut c: serde_json::Value =
+            serde_json::from_str(SHIPPED[0].1).expect("the wagon as JSON");
+        c["track"] = serde_json::from_str(&format!(
+            r#"{{"rho": 7850.0, "A": 0.0132, "foundation": {foundation}}}"#
+        ))
+        .expect("JSON");
+        c.to_string()
+    }
+
+    const ZHAI: &str = r#"{"type": "three_layer", "sp": 2.5e8, "kp": 2.0e5, "ms": 400.0,
+        "sb": 4.0e8, "kb": 2.0e5, "mb": 1700.0, "sg": 2.5e8, "kg": 1.0e5}"#;
+
     /// A log that drops everything.
     pub(super) struct Quiet;
     impl LogSink for Quiet {
@@ -1708,12 +1723,21 @@ mod tests {
         assert_eq!(warned, log.0.borrow().len() - 1);
     }
 
-    /// Every row of every shipped configuration's table: a unique name, a declared unit with a
-    /// display unit of that unit, and a parameter's start value equal to the configuration's
-    /// number (or the track's default, or 0 for an offset).
+    /// Every row of every shipped configuration's table (and of the wagon on tracks of its
+    /// own): a unique name, a declared unit with a display unit of that unit, and a parameter's
+    /// start value equal to the configuration's number (or the track's default, or 0 for an
+    /// offset).
     #[test]
     fn every_row_is_named_once_with_a_declared_unit_and_its_start_value() {
-        for (name, text) in SHIPPED {
+        let own = [
+            wagon_on(ZHAI),
+            wagon_on(r#"{"type": "winkler", "s": 5e7, "k": 4e4}"#),
+        ];
+        let cases = SHIPPED
+            .iter()
+            .map(|(n, t)| (*n, *t))
+            .chain(own.iter().map(|t| ("wagon on its own track", t.as_str())));
+        for (name, text) in cases {
             let mut m = ConfiguredVehicle::from_text(text).expect("valid");
             let rows = m.table().rows();
             let mut names: Vec<&str> = rows.iter().map(|v| v.name).collect();
@@ -1730,6 +1754,28 @@ mod tests {
                 }
             }
             let c = TrainConfig::from_json(text).expect("valid");
+            // A value the configuration's own "track" gives, read from its JSON.
+            let json: serde_json::Value = serde_json::from_str(text).expect("JSON");
+            let given = |name: &str| -> Option<f64> {
+                let track = json.get("track")?;
+                let key = name.strip_prefix("track.")?;
+                let foundation = track.get("foundation");
+                if key == "foundation" {
+                    let kind = foundation.map_or(Some("winkler"), |f| f["type"].as_str())?;
+                    return ["winkler", "two_layer", "three_layer"]
+                        .iter()
+                        .position(|k| *k == kind)
+                        .map(|i| i as f64);
+                }
+                let winkler = foundation.filter(|f| f["type"] == "winkler");
+                match key.strip_prefix("foundation.") {
+                    Some(k) => foundation?.get(k)?.as_f64(),
+                    None => track
+                        .get(key)
+                        .or(winkler.and_then(|f| f.get(key)))?
+                        .as_f64(),
+                }
+            };
             for v in rows.iter().filter(|v| v.causality == Causality::Parameter) {
                 if v.ty == ScalarType::String {
                     // geometry.file: empty, no profile.
@@ -1752,6 +1798,7 @@ mod tests {
                     Access::FoundationKind => 0.0,
                     _ => unreachable!("parameters only"),
                 };
+                let expected = given(v.name).unwrap_or(expected);
                 assert_eq!(x[0], expected, "{name}: {}", v.name);
             }
         }

@@ -17,7 +17,7 @@ use std::collections::{HashMap, HashSet};
 
 use serde::Deserialize;
 
-use crate::params::{Contact, Params};
+use crate::params::{Contact, Params, Track};
 
 mod fields;
 pub use fields::{Field, NamedField};
@@ -53,6 +53,12 @@ pub struct TrainConfig {
     pub vehicles: Vec<VehicleConfig>,
     #[serde(default)]
     pub couplers: Vec<CouplerConfig>,
+    /// The track the configuration runs on, as a parameter file's `"track"` object (the rail
+    /// and its foundation, [`Track`]): the default of its runs (a parameter file's own
+    /// `"track"` wins) and the start values of its FMU's track parameters. None: the default
+    /// track.
+    #[serde(default)]
+    pub track: Option<Track>,
 }
 
 /// The linearised Hertzian contact of one wheelset (eq. (1)).
@@ -264,6 +270,16 @@ impl TrainConfig {
         if let Some(c) = &self.contact {
             check_contact("contact", c)?;
         }
+        if let Some(track) = self.track {
+            // The track's own ranges and rules (at v = 0: the speed is the run's).
+            Params {
+                track,
+                v: 0.0,
+                ..Params::default()
+            }
+            .validate_ranges()
+            .or_else(|e| error("track", e.to_string()))?;
+        }
         let mut vehicle_names = HashSet::new();
         // Every wheelset's position along the train, for coinciding wheels.
         let mut wheels: Vec<(f64, String)> = Vec::new();
@@ -344,6 +360,14 @@ impl TrainConfig {
         }
         within(&format!("{at}.stiffness"), c.stiffness, STIFFNESS, "N/m")?;
         within(&format!("{at}.damping"), c.damping, DAMPING, "N s/m")
+    }
+
+    /// `base` on the configuration's track, if it names one.
+    pub fn on_track(&self, base: &Params) -> Params {
+        Params {
+            track: self.track.unwrap_or(base.track),
+            ..*base
+        }
     }
 
     /// The paper's wagon as [`Params`]: `base` (track, speed, g) with this configuration's

@@ -259,26 +259,37 @@ fn configuration(path: Option<&str>) -> Result<TrainConfig, Failure> {
 /// The track, v and g of --params (or the defaults) for a configuration's vehicle: the file
 /// may not give a vehicle of its own.
 fn track_params(arg: &ParamsArg) -> Result<Params, Failure> {
-    if let Some(path) = arg.file.as_deref() {
-        track_only(path, &read(path)?)?;
-    }
-    params(&ParamsArg {
-        file: arg.file.clone(),
-        config: None,
-    })
+    let p = base_params(arg)?;
+    p.validate_ranges().or_else(|e| fail(e.to_string()))?;
+    Ok(p)
 }
 
-fn params(arg: &ParamsArg) -> Result<Params, Failure> {
-    let mut p = match arg.file.as_deref() {
+/// The parameters of --params (or the defaults), on the configuration's track where it names
+/// one and the file gives no "track" of its own (docs/vehicles.md).
+fn base_params(arg: &ParamsArg) -> Result<Params, Failure> {
+    let (p, own_track) = match arg.file.as_deref() {
         Some(path) => {
             let text = read(path)?;
             if arg.config.is_some() {
                 track_only(path, &text)?;
             }
-            Params::from_json(&text).or_else(|e| fail(format!("{path}: {e}")))?
+            let keys: serde_json::Value = serde_json::from_str(&text)
+                .or_else(|e| fail(format!("{path}: invalid parameter file: {e}")))?;
+            (
+                Params::from_json(&text).or_else(|e| fail(format!("{path}: {e}")))?,
+                keys.get("track").is_some(),
+            )
         }
-        None => Params::default(),
+        None => (Params::default(), false),
     };
+    match arg.config.as_deref() {
+        Some(path) if !own_track => Ok(configuration(Some(path))?.on_track(&p)),
+        _ => Ok(p),
+    }
+}
+
+fn params(arg: &ParamsArg) -> Result<Params, Failure> {
+    let mut p = base_params(arg)?;
     if let Some(path) = arg.config.as_deref() {
         p = configuration(Some(path))?
             .wagon_params(&p)

@@ -236,3 +236,51 @@ fn every_number_of_a_configuration_is_a_named_field() {
         }
     }
 }
+
+/// A configuration's own track (the parameter file's "track" object): parsed with its
+/// foundation, the base of its runs, and refused at the path "track" with the parameter's name
+/// where a value leaves its range.
+#[test]
+fn a_configuration_carries_its_own_track() {
+    let mut wagon: serde_json::Value = serde_json::from_str(WAGON).expect("JSON");
+    wagon["track"] = serde_json::json!({"E": 2.0e11, "foundation": {"type": "two_layer",
+        "sp": 8e8, "kp": 6e4, "ms": 600.0, "sb": 7e7, "kb": 1.2e5}});
+    let c = TrainConfig::from_json(&wagon.to_string()).expect("valid");
+    let base = Params {
+        v: 41.0,
+        ..Params::default()
+    };
+    let p = c.on_track(&base);
+    assert_eq!(p.v, 41.0);
+    assert_eq!(p.track.young, 2.0e11);
+    assert_eq!(p.track.rho, Params::default().track.rho);
+    let l = p.track.layers.expect("two layers");
+    assert_eq!(
+        (l.sp, l.kp, l.ms, l.sb, l.kb),
+        (8e8, 6e4, 600.0, 7e7, 1.2e5)
+    );
+    assert!(l.subgrade.is_none());
+    // Without a track of its own the base's is kept.
+    let plain = TrainConfig::from_json(WAGON).expect("valid");
+    assert_eq!(plain.on_track(&base), base);
+    for (change, needle) in [
+        (serde_json::json!({"s": -1.0}), "track.s"),
+        (serde_json::json!({"E": 1e20}), "track.E"),
+        (
+            serde_json::json!({"foundation": {"type": "two_layer", "sp": 8e8, "kp": 6e4,
+                "ms": 600.0, "sb": 0.0, "kb": 1.2e5}}),
+            "track.foundation.sb",
+        ),
+        (
+            serde_json::json!({"foundation": {"type": "four_layer"}}),
+            "four_layer",
+        ),
+    ] {
+        wagon["track"] = change.clone();
+        let e = TrainConfig::from_json(&wagon.to_string()).expect_err(needle);
+        assert!(e.to_string().contains(needle), "{change}: {e}");
+        if needle.starts_with("track.") {
+            assert_eq!(e.path, "track", "{e}");
+        }
+    }
+}
