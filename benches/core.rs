@@ -316,9 +316,27 @@ fn layered(c: &mut Criterion) {
         g.bench_function(format!("{name} factor"), |b| {
             b.iter(|| beam.factor(black_box(w)).unwrap())
         });
-        g.bench_function(format!("{name} cut"), |b| b.iter(|| black_box(&beam).cut()));
+        // The cut computed (a first solve's; a thread remembers its last four).
+        let layered =
+            trackvehicle::model::foundation::LayeredBeam::new(p.ei(), p.rho_a(), p.v, layers);
+        g.bench_function(format!("{name} cut"), |b| {
+            b.iter(|| black_box(&layered).compute_cut())
+        });
         g.bench_function(format!("{name} spectrum at 30 m/s"), |b| {
             b.iter(|| Spectrum::solve(black_box(&p)).unwrap())
+        });
+        // The same as a first solve: v moved by 1e-9 m/s at each of 1000 calls in turn, so that
+        // the thread's remembered cuts never match.
+        let mut i = 0u32;
+        g.bench_function(format!("{name} spectrum at 30 m/s, first solve"), |b| {
+            b.iter(|| {
+                i = (i + 1) % 1000;
+                let q = Params {
+                    v: 30.0 + 1e-9 * f64::from(i),
+                    ..p
+                };
+                Spectrum::solve(black_box(&q)).unwrap()
+            })
         });
         g.bench_function(format!("{name} forced start-up at 30 m/s"), |b| {
             b.iter(|| ForcedResponse::new(black_box(&p), 0.0, false).unwrap())

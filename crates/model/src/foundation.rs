@@ -877,8 +877,8 @@ impl LayeredBeam {
         .map(f64::to_bits)
     }
 
-    /// [`Self::cut`] computed.
-    fn compute_cut(&self) -> Cut {
+    /// [`Self::cut`] computed, whatever this thread remembers (what a first solve pays).
+    pub fn compute_cut(&self) -> Cut {
         const SAMPLES: usize = 300;
         let kappas: Vec<f64> = std::iter::once(0.0)
             .chain((0..=SAMPLES).map(|i| 1e-3 * 1e6f64.powf(i as f64 / SAMPLES as f64)))
