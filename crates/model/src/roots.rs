@@ -18,13 +18,15 @@
 //! of Horner's rule typically far below it: each root is finally polished by Newton's method
 //! on the given (unscaled) polynomial as long as that lowers |p| (at most three steps). That
 //! matters at near-double roots (the avoided crossings of lightly damped branches of the
-//! layered track's free waves), whose error goes with the square root of the residual: there
-//! the polish moves the root by up to 2e-8 of its modulus.
+//! layered track's free waves), whose error goes with the square root of the residual: on the
+//! softened two-layer track of tests/foundation.rs the cut's rightmost point moved by 4e-7 1/s
+//! (2e-8 of it) without the polish.
 //!
-//! **Fallback.** Where the iteration does not settle within its budget (not seen on the
-//! layered tracks' polynomials, but a guarantee must not rest on that), the roots are the
+//! **Fallback.** Where the iteration does not settle within its budget (not once in 87,034
+//! root findings of 40 spectrum solves on random layered tracks, each layer 0.3 to 3 times a
+//! typical track's, v up to 100 m/s; but a guarantee must not rest on that), the roots are the
 //! eigenvalues of the companion matrix (faer's complex Schur form), polished the same way.
-//! The two agree to the roots' conditioning (tests below); the iteration is 5 to 10 times
+//! The two agree to the roots' conditioning (tests below); the iteration is 4 to 5 times
 //! cheaper (docs/performance.md).
 
 use num_complex::Complex64 as C64;
