@@ -380,3 +380,51 @@ mod bound {
         }
     }
 }
+
+/// A factorisation continued from a nearby one ([`LayeredBeam::factor_near`], the Newton
+/// ratio's and the pair step's second and third points) has the fresh one's roots and Green's
+/// function: on every layer set at 0, 30 and 80 m/s, at frequencies across the search region
+/// (1 to 5 1/s right of the cut and far from it), at the offsets the search uses (1e-8 and 1e-4 of |w|) and one fifty times larger.
+#[test]
+fn a_factorisation_continued_from_a_nearby_one_is_the_fresh_one() {
+    for layers in layer_sets() {
+        for v in [0.0, 30.0, 80.0] {
+            let b = beam(layers, v);
+            // Right of the cut, near it and far.
+            let x0 = b.cut().re_max;
+            for w in [
+                C64::new(x0 + 1.0, 60.0),
+                C64::new(x0 + 5.0, 300.0),
+                C64::new(40.0, 1200.0),
+                C64::new(x0 + 2.0, 3000.0),
+            ] {
+                let near = b.factor(w).unwrap();
+                for rel in [1e-8, 1e-4, 5e-3] {
+                    let x = w + C64::new(0.3, 1.0) * (rel * w.norm());
+                    let fresh = b.factor(x).unwrap();
+                    let continued = b.factor_near(x, &near).unwrap();
+                    for r in fresh.roots() {
+                        let d = continued
+                            .roots()
+                            .iter()
+                            .map(|c| (c - r).norm())
+                            .fold(f64::MAX, f64::min);
+                        assert!(
+                            d <= 1e-10 * r.norm(),
+                            "{} v={v} w={x}: root {r} off by {d:e}",
+                            layers.kind()
+                        );
+                    }
+                    for eta in [0.0, 4.5, -9.0] {
+                        let (g, h) = (fresh.green_value(eta), continued.green_value(eta));
+                        assert!(
+                            (g - h).norm() <= 1e-10 * g.norm(),
+                            "{} v={v} w={x} eta={eta}: {g} vs {h}",
+                            layers.kind()
+                        );
+                    }
+                }
+            }
+        }
+    }
+}

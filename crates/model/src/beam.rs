@@ -208,8 +208,22 @@ impl MovingBeam {
 
     /// Factors P(lambda; w) into left and right quadratics; an error on the cut.
     pub fn factor(&self, w: C64) -> Result<Factored, ModelError> {
+        self.factor_from(w, None)
+    }
+
+    /// [`Self::factor`] at w, on a layered foundation with the roots continued from `near`'s
+    /// ([`LayeredBeam::factor_near`]); the Winkler beam's quartic is factored in closed form
+    /// either way (the same bits as [`Self::factor`]).
+    pub fn factor_near(&self, w: C64, near: &Factored) -> Result<Factored, ModelError> {
+        self.factor_from(w, near.layered.as_ref())
+    }
+
+    fn factor_from(&self, w: C64, near: Option<&LayeredFactored>) -> Result<Factored, ModelError> {
         if let Some(b) = self.layered() {
-            let f = b.factor(w)?;
+            let f = match near {
+                Some(n) => b.factor_near(w, n)?,
+                None => b.factor(w)?,
+            };
             let zero = C64::new(0.0, 0.0);
             return Ok(Factored {
                 w,

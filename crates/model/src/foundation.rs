@@ -563,16 +563,50 @@ impl Layers {
     /// [rad/s]: one branch per layer plus the rail's. (The chain's coupling keeps them apart:
     /// sorted, they are the branches.)
     pub fn free_wave_branches(&self, ei: f64, rho_a: f64, kappa: f64) -> Vec<f64> {
-        let (m, k) = self.chain(ei, rho_a, kappa);
-        let n = m.len();
-        let scaled = DMatrix::from_fn(n, n, |i, j| k[(i, j)] / (m[i] * m[j]).sqrt());
-        let mut out: Vec<f64> = scaled
-            .symmetric_eigenvalues()
-            .iter()
-            .map(|x| x.max(0.0).sqrt())
-            .collect();
-        out.sort_by(f64::total_cmp);
-        out
+        let (omega, n) = self.branches_at(ei, rho_a, kappa);
+        omega[..n].to_vec()
+    }
+
+    /// [`Self::free_wave_branches`] without allocating (the critical velocity takes 400
+    /// samples and the golden sections of each local minimum): M^-1/2 K M^-1/2 as a 2 x 2 or
+    /// 3 x 3 matrix on the stack; the branches, ascending, and how many there are.
+    fn branches_at(&self, ei: f64, rho_a: f64, kappa: f64) -> ([f64; 3], usize) {
+        let rail = ei * kappa.powi(4) + self.sp;
+        let mut values = match self.subgrade {
+            None => {
+                let a = nalgebra::Matrix2::new(
+                    rail / rho_a,
+                    -self.sp / (rho_a * self.ms).sqrt(),
+                    -self.sp / (rho_a * self.ms).sqrt(),
+                    (self.sp + self.sb) / self.ms,
+                );
+                let e = a.symmetric_eigenvalues();
+                ([e[0], e[1], f64::INFINITY], 2)
+            }
+            Some(g) => {
+                let rs = -self.sp / (rho_a * self.ms).sqrt();
+                let sb = -self.sb / (self.ms * g.mb).sqrt();
+                let a = nalgebra::Matrix3::new(
+                    rail / rho_a,
+                    rs,
+                    0.0,
+                    rs,
+                    (self.sp + self.sb) / self.ms,
+                    sb,
+                    0.0,
+                    sb,
+                    (self.sb + g.sg) / g.mb,
+                );
+                let e = a.symmetric_eigenvalues();
+                ([e[0], e[1], e[2]], 3)
+            }
+        };
+        let n = values.1;
+        for x in &mut values.0[..n] {
+            *x = x.max(0.0).sqrt();
+        }
+        values.0[..n].sort_by(f64::total_cmp);
+        values
     }
 
     /// The critical velocity of the undamped layered track [m/s]: the smallest speed at which
@@ -592,11 +626,11 @@ impl Layers {
         let (lo, hi, n) = ((1e-3f64).ln(), (1e3f64).ln(), 400);
         let step = (hi - lo) / n as f64;
         // Every branch's phase velocity from one eigenvalue problem per sample.
-        let sampled: Vec<Vec<f64>> = (0..=n)
+        let sampled: Vec<[f64; 3]> = (0..=n)
             .map(|i| {
                 let kappa = (lo + step * i as f64).exp();
-                let mut b = self.free_wave_branches(ei, rho_a, kappa);
-                b.iter_mut().for_each(|o| *o /= kappa);
+                let (mut b, n) = self.branches_at(ei, rho_a, kappa);
+                b[..n].iter_mut().for_each(|o| *o /= kappa);
                 b
             })
             .collect();
@@ -604,7 +638,7 @@ impl Layers {
         for j in 0..branches {
             let phase = |ln_kappa: f64| {
                 let kappa = ln_kappa.exp();
-                self.free_wave_branches(ei, rho_a, kappa)[j] / kappa
+                self.branches_at(ei, rho_a, kappa).0[j] / kappa
             };
             let samples: Vec<f64> = sampled.iter().map(|b| b[j]).collect();
             for i in 1..n {
@@ -784,12 +818,35 @@ impl LayeredBeam {
     /// N's roots at w, split by the imaginary axis; an error on the cut (a root on the axis, or
     /// a split other than two left).
     pub fn factor(&self, w: C64) -> Result<LayeredFactored, ModelError> {
+        self.factor_from(w, None)
+    }
+
+    /// [`Self::factor`] at w with the roots continued by Newton's method from those of `near`,
+    /// a factorisation at a nearby frequency (a Newton ratio's second point, 1e-8 away):
+    /// [`polish_roots`] returns them only if every one converges to a distinct root, so they
+    /// are all of N's; where that fails, the roots afresh.
+    pub fn factor_near(
+        &self,
+        w: C64,
+        near: &LayeredFactored,
+    ) -> Result<LayeredFactored, ModelError> {
+        self.factor_from(w, Some(near))
+    }
+
+    fn factor_from(
+        &self,
+        w: C64,
+        near: Option<&LayeredFactored>,
+    ) -> Result<LayeredFactored, ModelError> {
         let on_cut = || ModelError::OnCut { w };
         if !(w.re.is_finite() && w.im.is_finite()) {
             return Err(on_cut());
         }
         let (n, q) = self.coefficients(w);
-        let roots = polynomial_roots(&n).ok_or_else(on_cut)?;
+        let roots = near
+            .and_then(|f| polish_roots(&n, &f.roots()))
+            .or_else(|| polynomial_roots(&n))
+            .ok_or_else(on_cut)?;
         let scale2 = roots.iter().map(|r| r.norm_sqr()).fold(0.0, f64::max);
         if roots.iter().any(|r| r.re * r.re <= 1e-18 * scale2) {
             return Err(on_cut());

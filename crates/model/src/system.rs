@@ -99,6 +99,16 @@ pub trait Characteristic: Sized {
     fn newton_ratio(&self, w: C64) -> Result<C64, ModelError> {
         det_newton_ratio(self, w)
     }
+    /// det at K nearby points (a Newton ratio's two, a pair step's three): [`Characteristic::det`]
+    /// at each, the first exactly so; a system may share work between them (the wagon on a
+    /// layered track continues the first point's roots of N to the others).
+    fn dets<const K: usize>(&self, ws: [C64; K]) -> Result<[C64; K], ModelError> {
+        let mut out = [C64::new(0.0, 0.0); K];
+        for (o, w) in out.iter_mut().zip(ws) {
+            *o = self.det(w)?;
+        }
+        Ok(out)
+    }
     fn stiffened(&self, epsilon: f64) -> Self;
     fn rigid_track_eigenvalues(&self) -> Vec<C64>;
     fn beam(&self) -> &MovingBeam;
@@ -190,15 +200,32 @@ impl LogProduct {
 /// step 1e-8, far below the 1e-6 relative spacing of the nearly coincident wheelset modes; its
 /// error slows Newton's last digits only, not the point it converges to).
 pub(crate) fn det_newton_ratio<S: Characteristic>(sys: &S, w: C64) -> Result<C64, ModelError> {
-    let f0 = sys.det(w)?;
     let h = 1e-8 * w.norm().max(1.0);
-    let fp = sys.det(w + h)?;
+    let [f0, fp] = sys.dets([w, w + h])?;
     Ok(f0 * h / (fp - f0))
 }
 
 impl Characteristic for System {
     fn det(&self, w: C64) -> Result<C64, ModelError> {
         System::det(self, w)
+    }
+    /// The first point factored, the others' roots continued from its (the same bits as
+    /// [`System::det`] at each on the Winkler track, whose quartic is in closed form).
+    fn dets<const K: usize>(&self, ws: [C64; K]) -> Result<[C64; K], ModelError> {
+        let mut out = [C64::new(0.0, 0.0); K];
+        let Some(&first) = ws.first() else {
+            return Ok(out);
+        };
+        let f = self.beam.factor(first)?;
+        for (o, w) in out.iter_mut().zip(ws) {
+            let g = if w == first {
+                f
+            } else {
+                self.beam.factor_near(w, &f)?
+            };
+            *o = lu_det(self.matrix(w, &self.wheel_greens(&g)));
+        }
+        Ok(out)
     }
     fn stiffened(&self, epsilon: f64) -> System {
         System::stiffened(self, epsilon)

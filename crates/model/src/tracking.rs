@@ -129,7 +129,7 @@ fn pair_step<S: Characteristic>(sys: &S, z1: C64, z2: C64) -> Result<(C64, C64),
     if r.norm() < floor {
         r = C64::new(floor, 0.0);
     }
-    let (fm, f0, fp) = (sys.det(c - r)?, sys.det(c)?, sys.det(c + r)?);
+    let [f0, fm, fp] = sys.dets([c, c - r, c + r])?;
     // q(u) = a u^2 + b u + f0 with u = (w - c) / r.
     let a = 0.5 * (fp - 2.0 * f0 + fm);
     let b = 0.5 * (fp - fm);
