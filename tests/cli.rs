@@ -786,3 +786,32 @@ fn a_configuration_runs_on_its_own_track() {
         assert_eq!(c, d, "{command}: the file's track wins");
     }
 }
+
+/// A reader that closes the pipe early (`trackvehicle modes | head -1`) ends the command
+/// quietly: no panic, exit 0 (print! panicked on the broken pipe).
+#[test]
+fn a_closed_pipe_is_not_a_panic() {
+    for args in [
+        vec!["modes"],
+        vec!["modes", "--config", "CONFIG"],
+        vec!["variables"],
+    ] {
+        let coach = shipped("coach");
+        let args: Vec<&str> = args
+            .iter()
+            .map(|a| if *a == "CONFIG" { coach.as_str() } else { a })
+            .collect();
+        let mut child = bin()
+            .args(&args)
+            .stdout(std::process::Stdio::piped())
+            .stderr(std::process::Stdio::piped())
+            .spawn()
+            .unwrap();
+        // The read end closed before the command writes.
+        drop(child.stdout.take());
+        let out = child.wait_with_output().unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert!(!stderr.contains("panicked"), "{args:?}: {stderr}");
+        assert!(out.status.success(), "{args:?}: {:?} {stderr}", out.status);
+    }
+}

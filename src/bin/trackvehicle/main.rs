@@ -225,6 +225,19 @@ fn fail<T>(message: impl Into<String>) -> Result<T, Failure> {
     Err(Failure(message.into()))
 }
 
+/// `text` on standard output. A reader that stops early (`trackvehicle modes | head`) closes
+/// the pipe: the rest is not wanted, and that is not a failure (print! would panic).
+fn emit(text: &str) -> Result<(), Failure> {
+    use std::io::Write;
+    let mut out = std::io::stdout().lock();
+    match out.write_all(text.as_bytes()).and_then(|()| out.flush()) {
+        Err(e) if e.kind() != std::io::ErrorKind::BrokenPipe => {
+            fail(format!("cannot write to standard output: {e}"))
+        }
+        _ => Ok(()),
+    }
+}
+
 fn read(path: &str) -> Result<String, Failure> {
     std::fs::read_to_string(path).or_else(|e| fail(format!("cannot read {path}: {e}")))
 }
@@ -383,8 +396,7 @@ fn rigid_modes(arg: &ParamsArg, json: bool) -> Result<(), Failure> {
         }
         t
     };
-    println!("{text}");
-    Ok(())
+    emit(&format!("{text}\n"))
 }
 
 fn modes(arg: &ParamsArg, json: bool) -> Result<(), Failure> {
@@ -403,8 +415,7 @@ fn modes(arg: &ParamsArg, json: bool) -> Result<(), Failure> {
     } else {
         modes_text(&p, &spectrum, &statics)
     };
-    println!("{text}");
-    Ok(())
+    emit(&format!("{text}\n"))
 }
 
 /// `modes` for any configuration (train.rs): every zero of the region with its kind and the
@@ -480,8 +491,7 @@ fn general_modes(arg: &ParamsArg, c: &TrainConfig, json: bool) -> Result<(), Fai
         }
         t
     };
-    println!("{text}");
-    Ok(())
+    emit(&format!("{text}\n"))
 }
 
 /// The search region as `modes --json` writes it.
@@ -1011,10 +1021,7 @@ fn write_text(path: Option<&str>, text: &str) -> Result<(), Failure> {
         Some(path) => {
             std::fs::write(path, text).or_else(|e| fail(format!("cannot write {path}: {e}")))
         }
-        None => {
-            print!("{text}");
-            Ok(())
-        }
+        None => emit(text),
     }
 }
 
@@ -1137,24 +1144,24 @@ fn run(command: Command) -> Result<(), Failure> {
         Command::ModelDescription { model } => {
             let xml =
                 (entry(&model).model_description)().or_else(|e| fail(format!("{model}: {e}")))?;
-            print!("{xml}");
-            Ok(())
+            emit(&xml)
         }
         Command::Variables { model } => {
             let page =
                 (entry(&model).variables_markdown)().or_else(|e| fail(format!("{model}: {e}")))?;
-            print!("{page}");
-            Ok(())
+            emit(&page)
         }
-        Command::Fmus => {
-            for e in trackvehicle::catalogue::ENTRIES {
-                println!(
-                    "{}\t{}\t{}\t{}\t{}",
-                    e.identifier, e.crate_dir, e.library, e.description_path, e.template
-                );
-            }
-            Ok(())
-        }
+        Command::Fmus => emit(
+            &trackvehicle::catalogue::ENTRIES
+                .iter()
+                .map(|e| {
+                    format!(
+                        "{}\t{}\t{}\t{}\t{}\n",
+                        e.identifier, e.crate_dir, e.library, e.description_path, e.template
+                    )
+                })
+                .collect::<String>(),
+        ),
         Command::Export {
             config,
             out,
