@@ -3,6 +3,8 @@
 //! Fourier integral of Q / N by quadrature at speed, the jump conditions, and the free waves of
 //! the undamped chain (issue 11, part 1).
 
+mod common;
+
 use num_complex::Complex64 as C64;
 use trackvehicle_model::foundation::{polynomial_roots, LayeredBeam, Layers, Subgrade};
 use trackvehicle_model::Params;
@@ -326,22 +328,7 @@ mod bound {
             (1e-6f64).ln()..0.0,
         )
             .prop_map(|(three, f, ln_eps)| {
-                let t = if three {
-                    Layers::typical_three_layer()
-                } else {
-                    Layers::typical_two_layer()
-                };
-                let mut l = t;
-                l.sp = t.sp * f[0].exp();
-                l.kp = t.kp * f[1].exp();
-                l.ms = t.ms * f[2].exp();
-                l.sb = t.sb * f[3].exp();
-                l.kb = t.kb * f[4].exp();
-                if let (Some(g), Some(tg)) = (l.subgrade.as_mut(), t.subgrade) {
-                    g.mb = tg.mb * f[5].exp();
-                    g.sg = tg.sg * f[6].exp();
-                    g.kg = tg.kg * f[7].exp();
-                }
+                let l = common::scaled_layers(three, f);
                 (l, ln_eps.exp())
             })
     }

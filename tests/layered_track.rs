@@ -198,22 +198,7 @@ mod random {
             0.0f64..100.0,
         )
             .prop_map(|(three, f, vehicle, v)| {
-                let t = if three {
-                    Layers::typical_three_layer()
-                } else {
-                    Layers::typical_two_layer()
-                };
-                let mut l = t;
-                l.sp = t.sp * f[0].exp();
-                l.kp = t.kp * f[1].exp();
-                l.ms = t.ms * f[2].exp();
-                l.sb = t.sb * f[3].exp();
-                l.kb = t.kb * f[4].exp();
-                if let (Some(g), Some(tg)) = (l.subgrade.as_mut(), t.subgrade) {
-                    g.mb = tg.mb * f[5].exp();
-                    g.sg = tg.sg * f[6].exp();
-                    g.kg = tg.kg * f[7].exp();
-                }
+                let l = common::scaled_layers(three, f);
                 let mut p = on(l, v);
                 let d = Params::default();
                 p.vehicle.m1 = d.vehicle.m1 * vehicle[0];

@@ -117,3 +117,27 @@ pub fn rail_integral(st: &StaticSolution) -> f64 {
         .sum::<f64>()
         * h
 }
+
+/// A typical layered track (two or three layers) with its values multiplied by e^{f[k]}, in the
+/// order sp, kp, ms, sb, kb, mb, sg, kg (the last three on three layers only): the random
+/// layered tracks of the property tests.
+pub fn scaled_layers(three: bool, f: [f64; 8]) -> trackvehicle::model::foundation::Layers {
+    use trackvehicle::model::foundation::Layers;
+    let t = if three {
+        Layers::typical_three_layer()
+    } else {
+        Layers::typical_two_layer()
+    };
+    let mut l = t;
+    l.sp = t.sp * f[0].exp();
+    l.kp = t.kp * f[1].exp();
+    l.ms = t.ms * f[2].exp();
+    l.sb = t.sb * f[3].exp();
+    l.kb = t.kb * f[4].exp();
+    if let (Some(g), Some(tg)) = (l.subgrade.as_mut(), t.subgrade) {
+        g.mb = tg.mb * f[5].exp();
+        g.sg = tg.sg * f[6].exp();
+        g.kg = tg.kg * f[7].exp();
+    }
+    l
+}

@@ -469,60 +469,23 @@ impl Layers {
     /// Mass and stiffness matrices of the undamped chain rail - sleepers (- ballast) at the wave
     /// number kappa, for the free waves Omega^2 M x = K x of the layered track.
     fn chain(&self, ei: f64, rho_a: f64, kappa: f64) -> (Vec<f64>, DMatrix<f64>) {
-        let beam = ei * kappa.powi(4);
-        match self.subgrade {
-            None => (
-                vec![rho_a, self.ms],
-                DMatrix::from_row_slice(
-                    2,
-                    2,
-                    &[beam + self.sp, -self.sp, -self.sp, self.sp + self.sb],
-                ),
-            ),
-            Some(g) => (
-                vec![rho_a, self.ms, g.mb],
-                DMatrix::from_row_slice(
-                    3,
-                    3,
-                    &[
-                        beam + self.sp,
-                        -self.sp,
-                        0.0,
-                        -self.sp,
-                        self.sp + self.sb,
-                        -self.sb,
-                        0.0,
-                        -self.sb,
-                        self.sb + g.sg,
-                    ],
-                ),
-            ),
-        }
+        let masses = match self.subgrade {
+            None => vec![rho_a, self.ms],
+            Some(g) => vec![rho_a, self.ms, g.mb],
+        };
+        let k = chain_matrix(
+            ei * kappa.powi(4),
+            self.sp,
+            self.sb,
+            self.subgrade.map(|g| g.sg),
+        );
+        (masses, k)
     }
 
     /// The damping matrix of the chain rail - sleepers (- ballast), as [`Self::chain`]'s
     /// stiffness.
     fn chain_damping(&self) -> DMatrix<f64> {
-        match self.subgrade {
-            None => {
-                DMatrix::from_row_slice(2, 2, &[self.kp, -self.kp, -self.kp, self.kp + self.kb])
-            }
-            Some(g) => DMatrix::from_row_slice(
-                3,
-                3,
-                &[
-                    self.kp,
-                    -self.kp,
-                    0.0,
-                    -self.kp,
-                    self.kp + self.kb,
-                    -self.kb,
-                    0.0,
-                    -self.kb,
-                    self.kb + g.kg,
-                ],
-            ),
-        }
+        chain_matrix(0.0, self.kp, self.kb, self.subgrade.map(|g| g.kg))
     }
 
     /// An upper bound on the real part of every free-wave frequency p of the layered track, at
@@ -651,6 +614,31 @@ impl Layers {
             }
         }
         best
+    }
+}
+
+/// The symmetric tridiagonal matrix of the chain rail - sleepers (- ballast mass) on the
+/// ground: `own` on the rail alone (its bending), `pad` between rail and sleepers, `ballast`
+/// between the sleepers and the ballast mass (or the ground), `subgrade` between the ballast
+/// mass and the ground (three layers).
+fn chain_matrix(own: f64, pad: f64, ballast: f64, subgrade: Option<f64>) -> DMatrix<f64> {
+    match subgrade {
+        None => DMatrix::from_row_slice(2, 2, &[own + pad, -pad, -pad, pad + ballast]),
+        Some(g) => DMatrix::from_row_slice(
+            3,
+            3,
+            &[
+                own + pad,
+                -pad,
+                0.0,
+                -pad,
+                pad + ballast,
+                -ballast,
+                0.0,
+                -ballast,
+                ballast + g,
+            ],
+        ),
     }
 }
 
