@@ -23,6 +23,8 @@ pub mod roots;
 pub mod spectrum;
 pub mod statics;
 pub mod system;
+#[cfg(test)]
+mod testing;
 mod tracking;
 pub mod train;
 

@@ -325,13 +325,7 @@ mod tests {
     /// matrix's eigenvalues.
     #[test]
     fn random_polynomials_agree_with_the_companion_eigenvalues() {
-        let mut state = 0x9e37_79b9_7f4a_7c15u64;
-        let mut uniform = || {
-            state ^= state << 13;
-            state ^= state >> 7;
-            state ^= state << 17;
-            (state >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::testing::uniform(0x9e37_79b9_7f4a_7c15);
         for case in 0..500 {
             let n = 2 + case % 9;
             let mut roots: Vec<C64> = Vec::new();

@@ -189,13 +189,8 @@ mod tests {
     /// A v = lambda v, w^T A = lambda w^T and w^T v = 1 to rounding.
     #[test]
     fn both_ways_give_the_known_eigenpairs() {
-        let mut seed = 7u64;
-        let mut next = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
+        let mut uniform = crate::testing::uniform(7);
+        let mut next = || uniform() - 0.5;
         for (pairs, reals) in [(2, 2), (8, 1), (20, 0)] {
             let n = 2 * pairs + reals;
             let mut j = DMatrix::<f64>::zeros(n, n);

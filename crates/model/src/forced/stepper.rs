@@ -774,13 +774,7 @@ mod tests {
     /// phi_2 = (e^z - 1 - z) / z^2: relative 1e-14 over 20,000 points of the disk of radius 3.
     #[test]
     fn phi_sequence_matches_each_series() {
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut uniform = || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64
-        };
+        let mut uniform = crate::testing::uniform(0x9e37_79b9_7f4a_7c15);
         let mut worst = 0.0f64;
         for _ in 0..20_000 {
             let (r, a) = (3.0 * uniform().sqrt(), std::f64::consts::TAU * uniform());
