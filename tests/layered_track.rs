@@ -237,3 +237,39 @@ mod random {
         }
     }
 }
+
+/// Where the spectrum gives up on a layered track (the wheelset modes behind the continuous
+/// spectrum: a heavy sleeper and ballast mass at 53 m/s), the diagnosis names the layer value
+/// to change and how far: the ballast mass, moved towards the typical track's, solves there
+/// (checked by solving), as given it does not.
+#[test]
+fn a_refusal_on_a_layered_track_names_the_layer_to_change() {
+    use trackvehicle_model::diagnosis::remedies;
+    use trackvehicle_model::foundation::Subgrade;
+    let heavy = Layers {
+        sp: 2.8e8,
+        kp: 1.2e5,
+        ms: 1100.0,
+        sb: 4.4e8,
+        kb: 2.1e5,
+        subgrade: Some(Subgrade {
+            mb: 3500.0,
+            sg: 3.5e8,
+            kg: 1.0e5,
+        }),
+    };
+    let p = on(heavy, 53.0);
+    let e = Spectrum::solve(&p).unwrap_err();
+    assert!(e.to_string().contains("vehicle modes exist"), "{e}");
+    // (A generous budget: the FMU's 400 ms could end the search early on a loaded machine.)
+    let found = remedies(&p, std::time::Duration::from_secs(60));
+    let mb = found
+        .iter()
+        .find(|r| r.name == "track.foundation.mb")
+        .unwrap_or_else(|| panic!("{found:?}"));
+    assert_eq!((mb.given, mb.default), (3500.0, 1771.0));
+    assert!(mb.works > mb.default && mb.works < mb.given, "{mb:?}");
+    let mut fixed = heavy;
+    fixed.subgrade.as_mut().unwrap().mb = mb.works;
+    assert!(Spectrum::solve(&on(fixed, 53.0)).is_ok());
+}

@@ -7,7 +7,8 @@
 use std::time::{Duration, Instant};
 
 use super::error::ModelError;
-use super::params::Params;
+use super::foundation::{FoundationChoice, Layers, LAYER_PARAMETERS};
+use super::params::{Params, Track};
 use super::spectrum::Spectrum;
 
 /// How long the search for remedies may take: it runs once, when initialisation fails.
@@ -81,35 +82,109 @@ fn between(from: f64, to: f64, t: f64) -> f64 {
     }
 }
 
-/// The parameters of `p` (whose spectrum fails) that, alone moved towards their defaults, make
-/// it solvable, most changed first, searched for at most `budget`.
-pub fn remedies(p: &Params, budget: Duration) -> Vec<Remedy> {
-    let start = Instant::now();
+/// One number the search may move: a parameter of [`Params`] or, on a layered foundation, a
+/// layer value, whose default is the typical track's with as many layers
+/// ([`Layers::typical_two_layer`], [`Layers::typical_three_layer`]).
+struct Knob {
+    name: &'static str,
+    unit: &'static str,
+    given: f64,
+    default: f64,
+    what: Setter,
+}
+
+enum Setter {
+    /// The k-th of [`Params::names`].
+    Param(usize),
+    /// The k-th of [`LAYER_PARAMETERS`].
+    Layer(usize),
+}
+
+impl Knob {
+    /// `p` with this number set to `x`.
+    fn set(&self, p: &Params, x: f64) -> Params {
+        match self.what {
+            Setter::Param(k) => p.with_value(k, x),
+            Setter::Layer(k) => {
+                let mut choice = FoundationChoice::of(p.track.layers);
+                choice.values[k] = x;
+                Params {
+                    track: Track {
+                        layers: choice.layers(),
+                        ..p.track
+                    },
+                    ..*p
+                }
+            }
+        }
+    }
+
+    /// How far the given value is from the default (log scale where both are positive).
+    fn change(&self) -> f64 {
+        let (g, x) = (self.given, self.default);
+        if g > 0.0 && x > 0.0 {
+            (g / x).ln().abs()
+        } else {
+            (g - x).abs() / x.abs().max(1.0)
+        }
+    }
+}
+
+/// Every number of `p` the search may move, with its default.
+fn knobs(p: &Params) -> Vec<Knob> {
     let d = Params::default();
     let names = Params::names();
-    let mut changed: Vec<(usize, f64)> = (0..names.len())
-        .filter_map(|k| {
-            let (g, _) = p.value(k);
-            let (x, _) = d.value(k);
-            let change = if g > 0.0 && x > 0.0 {
-                (g / x).ln().abs()
-            } else {
-                (g - x).abs() / x.abs().max(1.0)
-            };
-            (change > 1e-12).then_some((k, change))
+    let mut out: Vec<Knob> = (0..names.len())
+        .map(|k| Knob {
+            name: names[k],
+            unit: p.value(k).1,
+            given: p.value(k).0,
+            default: d.value(k).0,
+            what: Setter::Param(k),
         })
+        .collect();
+    if let Some(layers) = p.track.layers {
+        let typical = match layers.subgrade {
+            None => Layers::typical_two_layer(),
+            Some(_) => Layers::typical_three_layer(),
+        };
+        let (given, default) = (layers.values(), typical.values());
+        for (k, (g, x)) in given.iter().zip(&default).enumerate() {
+            out.push(Knob {
+                name: LAYER_PARAMETERS[k].name,
+                unit: LAYER_PARAMETERS[k].unit,
+                given: *g,
+                default: *x,
+                what: Setter::Layer(k),
+            });
+        }
+    }
+    out
+}
+
+/// The parameters of `p` (whose spectrum fails) that, alone moved towards their defaults, make
+/// it solvable, most changed first, searched for at most `budget`. On a layered foundation its
+/// layer values are among them, their defaults the typical track's with as many layers.
+pub fn remedies(p: &Params, budget: Duration) -> Vec<Remedy> {
+    let start = Instant::now();
+    let mut changed: Vec<(Knob, f64)> = knobs(p)
+        .into_iter()
+        .map(|k| {
+            let c = k.change();
+            (k, c)
+        })
+        .filter(|(_, c)| *c > 1e-12)
         .collect();
     changed.sort_by(|a, b| b.1.total_cmp(&a.1));
     let solves = |q: &Params| q.validate_ranges().is_ok() && Spectrum::solve(q).is_ok();
     let mut out = Vec::new();
-    for (k, _) in changed {
+    for (knob, _) in changed {
         if start.elapsed() > budget {
             break;
         }
-        let (given, unit) = p.value(k);
-        let (default, _) = d.value(k);
+        let (given, default) = (knob.given, knob.default);
         // t = 0: the default (with the others as given), t = 1: as given (fails).
-        if !solves(&p.with_value(k, default)) {
+        if !solves(&knob.set(p, default)) {
             continue;
         }
         let (mut ok, mut bad) = (0.0, 1.0);
@@ -118,15 +193,15 @@ pub fn remedies(p: &Params, budget: Duration) -> Vec<Remedy> {
                 break;
             }
             let t = 0.5 * (ok + bad);
-            if solves(&p.with_value(k, between(default, given, t))) {
+            if solves(&knob.set(p, between(default, given, t))) {
                 ok = t;
             } else {
                 bad = t;
             }
         }
         out.push(Remedy {
-            name: names[k],
-            unit,
+            name: knob.name,
+            unit: knob.unit,
             given,
             works: between(default, given, ok),
             default,
@@ -135,17 +210,15 @@ pub fn remedies(p: &Params, budget: Duration) -> Vec<Remedy> {
     out
 }
 
-/// Every parameter that differs from the defaults moved the same fraction of the way towards
-/// its default (log scale), the largest fraction of the given values that solves: the values,
-/// or `None` if even the defaults fail or the budget ran out first.
+/// Every number that differs from its default moved the same fraction of the way towards it
+/// (log scale), the largest fraction of the given values that solves: the values, or `None` if
+/// even the defaults fail or the budget ran out first.
 pub fn jointly(p: &Params, budget: Duration) -> Option<Vec<Remedy>> {
     let start = Instant::now();
-    let d = Params::default();
-    let names = Params::names();
+    let all = knobs(p);
     let at = |t: f64| {
-        (0..names.len()).fold(*p, |q, k| {
-            q.with_value(k, between(d.value(k).0, p.value(k).0, t))
-        })
+        all.iter()
+            .fold(*p, |q, k| k.set(&q, between(k.default, k.given, t)))
     };
     let solves = |q: &Params| q.validate_ranges().is_ok() && Spectrum::solve(q).is_ok();
     if !solves(&at(0.0)) {
@@ -163,16 +236,15 @@ pub fn jointly(p: &Params, budget: Duration) -> Option<Vec<Remedy>> {
             bad = t;
         }
     }
-    let q = at(ok);
     Some(
-        (0..names.len())
-            .filter(|&k| p.value(k).0 != d.value(k).0)
+        all.iter()
+            .filter(|k| k.given != k.default)
             .map(|k| Remedy {
-                name: names[k],
-                unit: p.value(k).1,
-                given: p.value(k).0,
-                works: q.value(k).0,
-                default: d.value(k).0,
+                name: k.name,
+                unit: k.unit,
+                given: k.given,
+                works: between(k.default, k.given, ok),
+                default: k.default,
             })
             .collect(),
     )
