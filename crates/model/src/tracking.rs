@@ -544,6 +544,7 @@ pub(crate) fn follow_clusters_from_rigid_track<S: Characteristic>(
     let mut s = LOG_EPS_START;
     let mut ds = 1.0f64;
     let mut history: Vec<(f64, Vec<C64>)> = vec![(0.0, reps.clone())];
+    let bound = sys.beam().stiffened_re_max_bound();
     let mut at_start = true;
     // (The coach takes 16 steps, the freight wagon 93, its wheelset modes swinging about the
     // track's between epsilon = 0.05 and 0.2; one that needs far more is given up, and the
@@ -568,7 +569,6 @@ pub(crate) fn follow_clusters_from_rigid_track<S: Characteristic>(
         };
         let stiff = sys.stiffened(e_new);
         let cut = std::cell::OnceCell::new();
-        let bound = sys.beam().stiffened_re_max_bound();
         let mut trial = predicted.clone();
         let mut accepted = true;
         let mut leaves = None;
