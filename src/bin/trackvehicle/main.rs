@@ -184,8 +184,8 @@ struct ParamsArg {
     #[arg(long = "params", value_name = "FILE")]
     file: Option<String>,
     /// A vehicle configuration (configs/*.json, docs/vehicles.md): the vehicle and contact,
-    /// the track, v and g from --params or the defaults (frf --model: one vehicle only; a
-    /// train of several has its exact transfers).
+    /// and its own "track" if it names one; v and g (and a "track" that wins) from --params or
+    /// the defaults (frf --model: one vehicle only; a train of several has its exact transfers).
     #[arg(long = "config", value_name = "CONFIG")]
     config: Option<String>,
 }
